@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.22)
+project(space_robot_workbench VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Some dependencies' exported flags inject older -std= values (see
+# shared dependency notes); every target of ours sets its own standard.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SRW_BUILD_TESTS "Build the test suite" ON)
+option(SRW_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(nlohmann_json REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+
+# MuJoCo is a cross-check only: tests and benchmarks, never libraries or apps.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  set(SRW_HAVE_MUJOCO ON)
+  add_library(srw_mujoco INTERFACE)
+  target_include_directories(srw_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(srw_mujoco INTERFACE ${MUJOCO_LIBRARY})
+  message(STATUS "MuJoCo found: cross-check tests and benchmarks enabled")
+else()
+  set(SRW_HAVE_MUJOCO OFF)
+  message(STATUS "MuJoCo not found: cross-check tests and benchmarks disabled")
+endif()
+
+# Warnings for our own code only.
+add_library(srw_warnings INTERFACE)
+target_compile_options(srw_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+set(SRW_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+add_subdirectory(core)
+add_subdirectory(collision)
+add_subdirectory(control)
+add_subdirectory(planning)
+add_subdirectory(apps)
+
+if(SRW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SRW_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+# Thin command-line tools: parse arguments, call the libraries, write files.
+add_library(srw_app_support STATIC support/app_main.cpp support/gnuplot.cpp)
+target_link_libraries(srw_app_support PUBLIC srw_core PRIVATE srw_warnings)
+
+function(srw_add_app name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE srw_app_support CLI11::CLI11 nlohmann_json::nlohmann_json srw_warnings ${ARGN})
+endfunction()
+
+srw_add_app(srmodel srw_core)

@@ -1,0 +1,20 @@
+#pragma once
+/// @file
+/// The exit-code contract every app shares: 0 success, 1 an expected
+/// negative outcome the app reports itself (a collision found, a target out
+/// of reach), 2 bad input or usage (the message names file, field and what is
+/// wrong), 3 an internal failure.
+#include <functional>
+
+namespace srw::apps {
+
+constexpr int kExitOk = 0;
+constexpr int kExitOutcome = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 3;
+
+/// Runs `body` and maps exceptions to messages on stderr and exit codes:
+/// srw::InputError, std::invalid_argument -> 2; anything else -> 3.
+int runApp(const char* app_name, const std::function<int()>& body);
+
+}  // namespace srw::apps

@@ -1,0 +1,18 @@
+# srw_core: the robot model and its dynamics. Knows nothing of planning,
+# control or collision checking.
+add_library(srw_core
+  model.cpp
+  kinematics.cpp
+  dynamics.cpp
+  rotation.cpp
+  integrators.cpp
+  free_floating.cpp
+  state_file.cpp
+  output_file.cpp
+  model_export.cpp
+  yaml_field.cpp
+  robot_file.cpp
+)
+target_include_directories(srw_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(srw_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE srw_warnings)
+target_compile_features(srw_core PUBLIC cxx_std_17)

@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// Forward kinematics, tool poses and tool Jacobians, system centre of mass.
+/// Frames and vector orderings: see model.hpp.
+#include "core/model.hpp"
+
+namespace srw {
+
+/// Rotation base -> inertial from the quaternion stored in q[3..6] (w, x, y, z).
+/// The quaternion is normalised on the fly; a zero quaternion throws.
+Mat3 baseRotation(const ConstVectorRef& q);
+
+/// Computes every body's pose (R_IL, p_IL), centre of mass p_ICm, joint axis
+/// in I and the joint motion subspaces S (about O = base centre of mass):
+///   S_j = [ (o_j - O) x a_j ; a_j ]  for joint j with axis a_j through o_j.
+/// Also each body's spatial inertia about O. Cost O(number of bodies).
+void forwardKinematics(const Model& model, Data& data, const ConstVectorRef& q);
+
+/// Pose of arm `arm`'s tool frame in I (needs forwardKinematics): the last
+/// link's frame translated to the tool point.
+Eigen::Isometry3d toolPose(const Model& model, const Data& data, int arm);
+
+/// Jacobian of arm `arm`'s tool frame (needs forwardKinematics), 6 x nv:
+///   [v_IT (tool point velocity in I); w_IT (tool angular velocity in I)] = J u.
+/// Columns follow u (base speeds, then joints arm-major); only the base and
+/// the arm's own joints are non-zero.
+MatX toolJacobian(const Model& model, const Data& data, int arm);
+
+/// Centre of mass of the whole robot in I (needs forwardKinematics) [m].
+Vec3 centerOfMass(const Model& model, const Data& data);
+
+/// Configuration rate q_dot (size nq) from speeds u (size nv):
+/// p_dot = v_IB, quat_dot = 1/2 quat (x) [0, w_IB_B], joint angle rates.
+void configurationRate(const Model& model, const ConstVectorRef& q, const ConstVectorRef& u, Eigen::Ref<VecX> q_dot);
+
+/// Returns q with its quaternion normalised (q[3..6] / |q[3..6]|).
+void normalizeConfiguration(const Model& model, Eigen::Ref<VecX> q);
+
+/// The neutral configuration: base at the origin, identity attitude, all
+/// joints at zero.
+VecX neutralConfiguration(const Model& model);
+
+}  // namespace srw

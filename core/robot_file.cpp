@@ -1,0 +1,239 @@
+#include "core/robot_file.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "core/rotation.hpp"
+#include "core/yaml_field.hpp"
+
+namespace srw {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string formatMoments(const Vec3& m) {
+  std::ostringstream s;
+  s.precision(6);
+  s << m[0] << ", " << m[1] << ", " << m[2];
+  return s.str();
+}
+
+Mat3 readInertiaMatrix(const YamlField& inertia) {
+  if (inertia.has("diagonal") == inertia.has("matrix"))
+    inertia.fail("give exactly one of 'diagonal' [Ixx, Iyy, Izz] or 'matrix' (3 rows of 3)");
+  if (auto diagonal = inertia.optional("diagonal")) return diagonal->vec3().asDiagonal();
+  const YamlField rows = inertia["matrix"];
+  if (rows.size() != 3) rows.fail("expected 3 rows of 3 numbers");
+  Mat3 I;
+  for (int r = 0; r < 3; ++r) I.row(r) = rows.at(r).vec3().transpose();
+  return I;
+}
+
+Vec3 readAxis(const YamlField& field) {
+  const Vec3 axis = field.vec3();
+  const double norm = axis.norm();
+  if (!(norm > 1e-12)) field.fail("joint axis must be non-zero");
+  return axis / norm;
+}
+
+Mat3 readOrientation(const YamlField& map, const std::string& what) {
+  const bool rpy = map.has("rpy_deg"), quat = map.has("quaternion");
+  if (rpy && quat) map.fail(what + ": give either 'rpy_deg' or 'quaternion', not both");
+  if (rpy) return rotationFromRollPitchYaw(map["rpy_deg"].vec3() * (kPi / 180.0));
+  if (quat) {
+    const YamlField field = map["quaternion"];
+    const std::vector<double> v = field.numbers(4);
+    Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
+    if (!(q.norm() > 1e-12)) field.fail("quaternion [w, x, y, z] must be non-zero");
+    return q.normalized().toRotationMatrix();
+  }
+  return Mat3::Identity();
+}
+
+std::vector<CollisionShape> readCollision(const YamlField& list) {
+  std::vector<CollisionShape> shapes;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YamlField item = list.at(i);
+    const std::string kind = item["shape"].string();
+    CollisionShape shape;
+    if (kind == "capsule") {
+      item.allowOnly({"shape", "radius", "from", "to"});
+      shape.type = CollisionShape::Type::Capsule;
+      shape.radius = item["radius"].positiveNumber();
+      shape.from = item["from"].vec3();
+      shape.to = item["to"].vec3();
+    } else if (kind == "cylinder") {
+      item.allowOnly({"shape", "radius", "length", "center", "axis"});
+      shape.type = CollisionShape::Type::Cylinder;
+      shape.radius = item["radius"].positiveNumber();
+      shape.length = item["length"].positiveNumber();
+      shape.center = item.has("center") ? item["center"].vec3() : Vec3::Zero();
+      shape.axis = item.has("axis") ? readAxis(item["axis"]) : Vec3::UnitZ();
+    } else if (kind == "box") {
+      item.allowOnly({"shape", "size", "center", "rpy_deg", "quaternion"});
+      shape.type = CollisionShape::Type::Box;
+      const YamlField size = item["size"];
+      shape.size = size.vec3();
+      if (!(shape.size.minCoeff() > 0.0)) size.fail("box edge lengths must be positive");
+      shape.center = item.has("center") ? item["center"].vec3() : Vec3::Zero();
+      shape.R_BodyShape = readOrientation(item, "box");
+    } else if (kind == "sphere") {
+      item.allowOnly({"shape", "radius", "center"});
+      shape.type = CollisionShape::Type::Sphere;
+      shape.radius = item["radius"].positiveNumber();
+      shape.center = item.has("center") ? item["center"].vec3() : Vec3::Zero();
+    } else {
+      item["shape"].fail("unknown shape '" + kind + "' (expected capsule, cylinder, box or sphere)");
+    }
+    shapes.push_back(shape);
+  }
+  return shapes;
+}
+
+JointLimits readLimits(const YamlField& map, JointLimits limits) {
+  map.allowOnly({"position", "position_deg", "rate", "rate_deg", "torque"});
+  if (map.has("position") && map.has("position_deg"))
+    map.fail("give either 'position' (rad) or 'position_deg', not both");
+  for (const char* key : {"position", "position_deg"}) {
+    if (auto field = map.optional(key)) {
+      const std::vector<double> range = field->numbers(2);
+      const double scale = std::string(key) == "position_deg" ? kPi / 180.0 : 1.0;
+      if (!(range[0] < range[1])) field->fail("expected [min, max] with min < max");
+      limits.position_min = range[0] * scale;
+      limits.position_max = range[1] * scale;
+    }
+  }
+  if (auto field = map.optional("rate")) limits.rate = field->positiveNumber();
+  if (auto field = map.optional("rate_deg")) limits.rate = field->positiveNumber() * kPi / 180.0;
+  if (auto field = map.optional("torque")) limits.torque = field->positiveNumber();
+  return limits;
+}
+
+// Mass, centre of mass and central inertia of a body map (base or link).
+void readMassProperties(const YamlField& map, Body& body, bool default_about_origin) {
+  body.mass = map["mass"].positiveNumber();
+  if (map.has("com") == map.has("static_moment"))
+    map.fail("give exactly one of 'com' (m) or 'static_moment' (kg m)");
+  body.p_LCm = map.has("com") ? map["com"].vec3() : Vec3(map["static_moment"].vec3() / body.mass);
+  const YamlField inertia = map["inertia"];
+  inertia.allowOnly({"about", "diagonal", "matrix"});
+  bool about_origin = default_about_origin;
+  if (auto about = inertia.optional("about")) {
+    const std::string where = about->string();
+    if (where != "origin" && where != "com")
+      about->fail("expected 'origin' (the body frame origin, a link's hinge) or 'com'");
+    about_origin = where == "origin";
+  }
+  body.I_Cm_L = centralInertia(body.mass, body.p_LCm, readInertiaMatrix(inertia), about_origin,
+                               inertia.file(), inertia.path());
+}
+
+}  // namespace
+
+Mat3 centralInertia(double mass, const Vec3& p_LCm, const Mat3& I, bool about_origin,
+                    const std::string& file, const std::string& field) {
+  const double scale = std::max(I.cwiseAbs().maxCoeff(), 1e-300);
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+    throw InputError(file, field, "inertia matrix is not symmetric");
+  // Parallel-axis theorem: I_origin = I_com + m (|c|^2 1 - c c^T).
+  const Mat3 shift = mass * (p_LCm.squaredNorm() * Mat3::Identity() - p_LCm * p_LCm.transpose());
+  Mat3 central = about_origin ? Mat3(I - shift) : I;
+  central = 0.5 * (central + central.transpose()).eval();
+  const Vec3 moments = Eigen::SelfAdjointEigenSolver<Mat3>(central).eigenvalues();
+  const std::string where = about_origin ? " (about the centre of mass, from the given inertia about the origin)" : "";
+  if (!(moments.minCoeff() > 0.0))
+    throw InputError(file, field,
+                     "inertia is not positive definite" + where + ": principal moments " +
+                         formatMoments(moments) + " kg m^2");
+  const double tolerance = 1e-9 * moments.sum();
+  if (moments[2] > moments[0] + moments[1] + tolerance)
+    throw InputError(file, field,
+                     "inertia violates the triangle inequality" + where + ": principal moments " +
+                         formatMoments(moments) + " kg m^2, the largest exceeds the sum of the others");
+  return central;
+}
+
+Model loadRobotFile(const std::string& file_name) {
+  const YamlField root = loadYamlFile(file_name);
+  root.allowOnly({"format", "name", "base", "arms"});
+  if (auto format = root.optional("format"))
+    if (format->string() != "srw-robot/1")
+      format->fail("unsupported format '" + format->string() + "' (expected srw-robot/1)");
+
+  Model model;
+  model.source = file_name;
+  model.name = root["name"].string();
+
+  const YamlField base = root["base"];
+  base.allowOnly({"name", "mass", "com", "static_moment", "inertia", "collision"});
+  Body base_body;
+  base_body.name = base.has("name") ? base["name"].string() : "base";
+  readMassProperties(base, base_body, /*default_about_origin=*/false);
+  if (base_body.p_LCm.norm() > 1e-12)
+    throw InputError(file_name, base.path() + (base.has("com") ? ".com" : ".static_moment"),
+                     "the base frame's origin must be the base centre of mass (project convention): "
+                     "give [0, 0, 0] and express the mount points relative to it");
+  if (auto collision = base.optional("collision")) base_body.collision = readCollision(*collision);
+  model.bodies.push_back(base_body);
+
+  const YamlField arms = root["arms"];
+  if (arms.size() == 0) arms.fail("a robot needs at least one arm");
+  std::set<std::string> arm_names;
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    const YamlField arm_field = arms.at(a);
+    arm_field.allowOnly({"name", "mount", "tool_point", "joint_limits", "allowed_collisions", "links"});
+    Arm arm;
+    arm.name = arm_field["name"].string();
+    if (!arm_names.insert(arm.name).second) arm_field["name"].fail("duplicate arm name '" + arm.name + "'");
+    const YamlField mount = arm_field["mount"];
+    mount.allowOnly({"position", "rpy_deg", "quaternion"});
+    const Vec3 p_BMount = mount["position"].vec3();
+    const Mat3 R_BMount = readOrientation(mount, "mount");
+    arm.p_LTool = arm_field["tool_point"].vec3();
+    arm.first_joint = static_cast<int>(model.bodies.size()) - 1;
+    JointLimits arm_limits;
+    if (auto limits = arm_field.optional("joint_limits")) arm_limits = readLimits(*limits, arm_limits);
+
+    const YamlField links = arm_field["links"];
+    if (links.size() == 0) links.fail("an arm needs at least one link");
+    std::set<std::string> link_names;
+    for (std::size_t j = 0; j < links.size(); ++j) {
+      const YamlField link = links.at(j);
+      link.allowOnly({"name", "joint", "mass", "com", "static_moment", "inertia", "collision"});
+      Body body;
+      const std::string link_name = link["name"].string();
+      if (!link_names.insert(link_name).second) link["name"].fail("duplicate link name '" + link_name + "'");
+      body.name = arm.name + "/" + link_name;
+      body.arm = static_cast<int>(a);
+      body.parent = j == 0 ? 0 : static_cast<int>(model.bodies.size()) - 1;
+      const YamlField joint = link["joint"];
+      joint.allowOnly({"offset", "axis", "limits"});
+      const Vec3 offset = joint["offset"].vec3();
+      body.p_PJ = j == 0 ? Vec3(p_BMount + R_BMount * offset) : offset;
+      body.R_PJ = j == 0 ? R_BMount : Mat3::Identity();
+      body.axis_L = readAxis(joint["axis"]);
+      body.limits = joint.has("limits") ? readLimits(joint["limits"], arm_limits) : arm_limits;
+      readMassProperties(link, body, /*default_about_origin=*/true);
+      if (auto collision = link.optional("collision")) body.collision = readCollision(*collision);
+      arm.bodies.push_back(static_cast<int>(model.bodies.size()));
+      model.bodies.push_back(body);
+    }
+    if (auto allowed = arm_field.optional("allowed_collisions")) {
+      for (std::size_t p = 0; p < allowed->size(); ++p) {
+        const YamlField pair = allowed->at(p);
+        if (pair.size() != 2) pair.fail("expected a pair [link_a, link_b]");
+        const std::string first = pair.at(0).string(), second = pair.at(1).string();
+        for (const std::string& name : {first, second})
+          if (!link_names.count(name)) pair.fail("no link named '" + name + "' in arm '" + arm.name + "'");
+        arm.allowed_collisions.emplace_back(first, second);
+      }
+    }
+    model.arms.push_back(arm);
+  }
+  model.finalize();
+  return model;
+}
+
+}  // namespace srw

@@ -1,0 +1,45 @@
+# Tests mirror the source folders. Every tests/<folder>/test_*.cpp is one
+# GoogleTest executable linked to that folder's library; files named
+# test_mujoco_*.cpp are cross-checks against MuJoCo, built only when it is
+# installed.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+add_library(srw_test_support INTERFACE)
+target_include_directories(srw_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(srw_test_support INTERFACE
+  SRW_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  SRW_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  SRW_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
+target_link_libraries(srw_test_support INTERFACE GTest::gtest_main)
+
+# srw_add_test_folder(<folder> <libraries...>)
+function(srw_add_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  foreach(source ${sources})
+    get_filename_component(name ${source} NAME_WE)
+    set(libraries ${ARGN})
+    if(name MATCHES "^test_mujoco_")
+      if(NOT SRW_HAVE_MUJOCO)
+        continue()
+      endif()
+      list(APPEND libraries srw_mujoco)
+    endif()
+    set(target ${folder}_${name})
+    add_executable(${target} ${source})
+    target_link_libraries(${target} PRIVATE srw_test_support srw_warnings ${libraries})
+    gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_MODE PRE_TEST
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endforeach()
+endfunction()
+
+srw_add_test_folder(core srw_core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/collision/CMakeLists.txt)
+  add_subdirectory(collision)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/control/CMakeLists.txt)
+  add_subdirectory(control)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/planning/CMakeLists.txt)
+  add_subdirectory(planning)
+endif()
