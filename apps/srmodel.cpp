@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unistd.h>
 
 #include "apps/support/app_main.hpp"
 #include "apps/support/gnuplot.hpp"
@@ -125,6 +126,7 @@ int drift(const Model& model, const RobotState& state, double duration, const st
   };
   record(0.0, y);
   const auto start = std::chrono::steady_clock::now();
+  const bool show_progress = !quiet && isatty(fileno(stderr));
   const double sample = 0.02;
   AdaptiveResult total;
   for (int k = 1; k * sample <= duration + 1e-12; ++k) {
@@ -133,9 +135,9 @@ int drift(const Model& model, const RobotState& state, double duration, const st
     total.evaluations += r.evaluations;
     if (r.status != AdaptiveResult::Status::Success) throw std::runtime_error("integrator failed");
     record(k * sample, y);
-    if (!quiet && k % 50 == 0) std::fprintf(stderr, "\rsrmodel: drift %5.1f / %.1f s", k * sample, duration);
+    if (show_progress && k % 50 == 0) std::fprintf(stderr, "\rsrmodel: drift %5.1f / %.1f s", k * sample, duration);
   }
-  if (!quiet) std::fprintf(stderr, "\n");
+  if (show_progress) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   writeFileAtomically(out.file("drift.csv"), csv.str());
 
@@ -167,7 +169,7 @@ int drift(const Model& model, const RobotState& state, double duration, const st
       "'' using 1:($4*180/pi) every ::1 with lines lw 2 title 'yaw'\n"
       "set output '" + dir + "/drift_conservation.png'\n"
       "set title 'Free drift: conservation (change from t = 0)'\n"
-      "set ylabel 'relative change'\nset format y '%.1e'\n"
+      "set ylabel 'relative change'\nset format y '%.1e'\nset offsets 0, 0, 1e-15, 1e-15\n"
       "stats '" + dir + "/drift.csv' using 8 every ::1::1 nooutput name 'T'\n"
       "plot '" + dir + "/drift.csv' using 1:(($8-T_max)/T_max) every ::1 with lines lw 2 title 'kinetic energy'\n";
   const bool plotted = apps::runGnuplot(script, error);

@@ -1,1 +1,35 @@
+# Benchmarks (Google Benchmark), mirroring the source folders: every
+# bench/<folder>/bench_*.cpp is one executable linked to that folder's
+# library; bench_mujoco_*.cpp also links MuJoCo (only when installed).
+# `make bench` runs them all through bench/run.sh.
+find_package(benchmark CONFIG REQUIRED)
 
+function(srw_add_bench_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/bench_*.cpp)
+  foreach(source ${sources})
+    get_filename_component(name ${source} NAME_WE)
+    set(libraries ${ARGN})
+    if(name MATCHES "^bench_mujoco_")
+      if(NOT SRW_HAVE_MUJOCO)
+        continue()
+      endif()
+      list(APPEND libraries srw_mujoco)
+    endif()
+    add_executable(${name} ${source})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE SRW_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+    target_link_libraries(${name} PRIVATE benchmark::benchmark srw_warnings ${libraries})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+  endforeach()
+endfunction()
+
+srw_add_bench_folder(core srw_core)
+if(TARGET srw_collision)
+  srw_add_bench_folder(collision srw_collision)
+endif()
+if(TARGET srw_control)
+  srw_add_bench_folder(control srw_control)
+endif()
+if(TARGET srw_planning)
+  srw_add_bench_folder(planning srw_planning)
+endif()

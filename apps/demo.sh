@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# `make demo`: the workbench's main job on the shipped data. Called by the
+# Makefile after the build: apps/demo.sh BUILD_DIR OUTPUT_DIR.
+set -euo pipefail
+build=${1:-build}
+out=${2:-out}
+bin="$build/apps"
+mkdir -p "$out"
+
+echo "== the reference robot (data/robots/he2013.yaml)"
+"$bin/srmodel" data/robots/he2013.yaml
+"$bin/srmodel" data/robots/he2013.yaml --export-mjcf "$out/he2013.xml" --export-urdf "$out/he2013.urdf"
+"$bin/srmodel" data/robots/he2013.yaml --state data/states/paper_initial.yaml > "$out/paper_initial_dynamics.json.tmp"
+mv "$out/paper_initial_dynamics.json.tmp" "$out/paper_initial_dynamics.json"
+
+echo
+echo "== free drift from the paper's initial posture, arm 1 unfolding, base uncontrolled"
+"$bin/srmodel" data/robots/he2013.yaml --state data/states/drift_demo.yaml --drift 20 --output "$out/drift"
+
+echo
+echo "demo: results in $out/:"
+echo "  he2013.xml, he2013.urdf          the model for MuJoCo and URDF tools"
+echo "  paper_initial_dynamics.json      M, Q_N, momenta, energy and tool poses at the paper's initial state"
+echo "  drift/                           free-drift time history, conservation figures and plots"
