@@ -1,5 +1,6 @@
 #include "core/dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -80,8 +81,9 @@ void massMatrixFromKinematics(const Model& model, Data& data) {
   for (std::size_t k = 0; k < n; ++k) data.composite[k] = data.inertia[k];
   for (std::size_t k = n - 1; k > 0; --k) add(data.composite[model.bodies[k].parent], data.composite[k]);
 
+  // Only the structurally non-zero entries are written; the arm-arm blocks
+  // stay at the zeros Data's constructor put there.
   MatX& M = data.M;
-  M.setZero();
   for (std::size_t k = 1; k < n; ++k) {
     const int i = 6 + model.bodies[k].joint;
     const Vec6 F = apply(data.composite[k], data.S.col(i));
@@ -122,30 +124,70 @@ const VecX& inverseDynamics(const Model& model, Data& data, const ConstVectorRef
   return data.tau;
 }
 
+// Both routines below touch only the structurally non-zero entries of the
+// factor: column k holds rows [chain, k] of its arm and [0, 6) of the base
+// (the ancestors of k). Raw column pointers keep the short loops free of
+// Eigen's dynamic-segment overhead, which dominated at these lengths.
 void factorMassMatrix(const Model& model, Data& data) {
-  MatX& L = data.L;
-  L = data.M;
-  const std::vector<int>& parent = model.dof_parent;
-  for (int k = model.nv - 1; k >= 0; --k) {
-    if (!(L(k, k) > 0.0))
-      throw std::runtime_error("factorMassMatrix: mass matrix not positive definite");
-    L(k, k) = std::sqrt(L(k, k));
-    for (int i = parent[k]; i != -1; i = parent[i]) L(k, i) /= L(k, k);
-    for (int i = parent[k]; i != -1; i = parent[i])
-      for (int j = i; j != -1; j = parent[j]) L(i, j) -= L(k, i) * L(k, j);
+  const int n = model.nv;
+  data.U = data.M;  // a plain copy beats copying only the non-zeros
+  double* U = data.U.data();
+  for (int k = n - 1; k >= 6; --k) {  // the arms' joints, last first
+    double* __restrict Uk = U + k * n;
+    if (!(Uk[k] > 0.0)) throw std::runtime_error("factorMassMatrix: mass matrix not positive definite");
+    const double pivot = std::sqrt(Uk[k]);
+    Uk[k] = pivot;
+    const double inverse = 1.0 / pivot;
+    const int chain = model.dof_chain_start[k];
+    for (int r = chain; r < k; ++r) Uk[r] *= inverse;
+    Eigen::Map<Vec6>(Uk) *= inverse;
+    for (int i = chain; i < k; ++i) {  // ancestors within the arm
+      double* __restrict Ui = U + i * n;
+      const double factor = Uk[i];
+      for (int r = chain; r <= i; ++r) Ui[r] -= factor * Uk[r];
+      Eigen::Map<Vec6>(Ui) -= factor * Eigen::Map<const Vec6>(Uk);
+    }
+  }
+  // Every joint's update of the base block is the rank-one term -U_bk U_bk^T;
+  // nothing reads the base block before all joints are done, so the updates
+  // are summed in one product.
+  Eigen::Matrix<double, 6, 6> update = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 6; k < n; ++k) {
+    const Eigen::Map<const Vec6> U_bk(U + k * n);
+    update.noalias() += U_bk * U_bk.transpose();
+  }
+  data.U.topLeftCorner<6, 6>() -= update;
+  for (int k = 5; k >= 0; --k) {  // the base block: dense
+    double* __restrict Uk = U + k * n;
+    if (!(Uk[k] > 0.0)) throw std::runtime_error("factorMassMatrix: mass matrix not positive definite");
+    const double pivot = std::sqrt(Uk[k]);
+    Uk[k] = pivot;
+    for (int r = 0; r < k; ++r) Uk[r] /= pivot;
+    for (int i = 0; i < k; ++i) {
+      double* __restrict Ui = U + i * n;
+      for (int r = 0; r <= i; ++r) Ui[r] -= Uk[i] * Uk[r];
+    }
   }
 }
 
 void solveMassMatrix(const Model& model, const Data& data, Eigen::Ref<VecX> b) {
-  const MatX& L = data.L;
-  const std::vector<int>& parent = model.dof_parent;
-  for (int k = model.nv - 1; k >= 0; --k) {  // b <- L^-T b
-    b[k] /= L(k, k);
-    for (int i = parent[k]; i != -1; i = parent[i]) b[i] -= L(k, i) * b[k];
+  const int n = model.nv;
+  const double* U = data.U.data();
+  double* x = b.data();
+  for (int k = n - 1; k >= 0; --k) {  // U y = b, from the last index up
+    const double* Uk = U + k * n;
+    x[k] /= Uk[k];
+    const int chain = k >= 6 ? model.dof_chain_start[k] : k;
+    for (int r = chain; r < k; ++r) x[r] -= x[k] * Uk[r];
+    for (int r = 0; r < std::min(k, 6); ++r) x[r] -= x[k] * Uk[r];
   }
-  for (int k = 0; k < model.nv; ++k) {  // b <- L^-1 b
-    for (int j = parent[k]; j != -1; j = parent[j]) b[k] -= L(k, j) * b[j];
-    b[k] /= L(k, k);
+  for (int k = 0; k < n; ++k) {  // U^T x = y, from the first index down
+    const double* Uk = U + k * n;
+    const int chain = k >= 6 ? model.dof_chain_start[k] : k;
+    double sum = 0.0;
+    for (int r = chain; r < k; ++r) sum += Uk[r] * x[r];
+    for (int r = 0; r < std::min(k, 6); ++r) sum += Uk[r] * x[r];
+    x[k] = (x[k] - sum) / Uk[k];
   }
 }
 

@@ -36,14 +36,17 @@ const VecX& inverseDynamics(const Model& model, Data& data, const ConstVectorRef
                             const ConstVectorRef& u_dot);
 
 /// Forward dynamics: u_dot = M^-1 (Q - Q_N), into data.u_dot. M is factored
-/// as L^T L in the tree's sparsity (no fill-in, Featherstone's LTL), never
-/// inverted. Runs forwardKinematics, massMatrix and nonlinearEffects.
+/// in the tree's sparsity (factorMassMatrix), never inverted. Runs
+/// forwardKinematics, massMatrix and nonlinearEffects.
 const VecX& forwardDynamics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u,
                             const ConstVectorRef& Q);
 
-/// Factors data.M in place into data.L with M = L^T L, exploiting the
-/// tree sparsity given by model.dof_parent. Throws std::runtime_error if M
-/// is not positive definite.
+/// Factors data.M into data.U with M = U U^T, U upper triangular: the
+/// Cholesky factorisation taken from the last index up (Featherstone's L^T L
+/// with L = U^T), which keeps the tree's sparsity: U(i, k) != 0 only when i
+/// is k or an ancestor of k, so the arm-arm blocks stay zero and the cost is
+/// O(n d^2) for depth d instead of O(n^3). Throws std::runtime_error if M is
+/// not positive definite.
 void factorMassMatrix(const Model& model, Data& data);
 
 /// Solves M x = b with the factor from factorMassMatrix; b is overwritten.

@@ -28,7 +28,7 @@ void forwardKinematics(const Model& model, Data& data, const ConstVectorRef& q) 
     if (k > 0) {
       const int parent = body.parent;
       const double angle = q[7 + body.joint];
-      const Mat3 R_IJ = data.R_IL[parent] * body.R_PJ;
+      const Mat3 R_IJ = body.R_PJ_is_identity ? data.R_IL[parent] : Mat3(data.R_IL[parent] * body.R_PJ);
       data.R_IL[k] = R_IJ * Eigen::AngleAxisd(angle, body.axis_L).toRotationMatrix();
       data.p_IL[k] = data.p_IL[parent] + data.R_IL[parent] * body.p_PJ;
       data.axis_I[k] = R_IJ * body.axis_L;

@@ -13,6 +13,7 @@ void Model::finalize() {
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     Body& body = bodies[k];
     total_mass += body.mass;
+    body.R_PJ_is_identity = body.R_PJ.isIdentity(0.0);
     if (k == 0) continue;
     if (body.parent < 0 || body.parent >= static_cast<int>(k))
       throw std::invalid_argument("Model::finalize: body '" + body.name +
@@ -27,6 +28,13 @@ void Model::finalize() {
   for (int j = 0; j < nj; ++j) {
     const Body& body = bodies[joint_body[j]];
     dof_parent[6 + j] = body.parent == 0 ? 5 : 6 + bodies[body.parent].joint;
+  }
+  dof_chain_start.assign(nv, 0);
+  for (int k = 6; k < nv; ++k) {
+    if (dof_parent[k] != 5 && dof_parent[k] != k - 1)
+      throw std::invalid_argument("Model::finalize: body '" + bodies[joint_body[k - 6]].name +
+                                  "' branches its arm; arms must be serial chains");
+    dof_chain_start[k] = dof_parent[k] == 5 ? k : dof_chain_start[k - 1];
   }
   int expected_first = 0;
   for (const Arm& arm : arms) {
@@ -59,7 +67,7 @@ Data::Data(const Model& model)
       M(MatX::Zero(model.nv, model.nv)),
       Q_N(VecX::Zero(model.nv)),
       tau(VecX::Zero(model.nv)),
-      L(MatX::Zero(model.nv, model.nv)),
+      U(MatX::Zero(model.nv, model.nv)),
       u_dot(VecX::Zero(model.nv)) {}
 
 }  // namespace srw

@@ -79,6 +79,7 @@ struct Body {
   //   R_PL = R_PJ * Rot(axis_L, q),  p_PL = p_PJ.
   Vec3 p_PJ = Vec3::Zero();        ///< joint position in the parent frame [m]
   Mat3 R_PJ = Mat3::Identity();    ///< body axes relative to parent at q = 0
+  bool R_PJ_is_identity = true;    ///< derived by Model::finalize (skips a product)
   Vec3 axis_L = Vec3::UnitZ();     ///< unit joint axis (same in L and in J)
   JointLimits limits;
 
@@ -116,6 +117,10 @@ struct Model {
   /// base speeds form a chain at the root (-1 above index 0). Used by the
   /// sparse (no fill-in) factorisation of the mass matrix.
   std::vector<int> dof_parent;
+  /// Velocity index -> first velocity index of its serial chain: the arm's
+  /// first joint for a joint, 0 for a base speed. The ancestors of joint
+  /// index k are then the contiguous ranges [chain_start, k) and [0, 6).
+  std::vector<int> dof_chain_start;
   /// joint index -> body index
   std::vector<int> joint_body;
 
@@ -159,7 +164,9 @@ struct Data {
   MatX M;        ///< mass matrix, nv x nv (massMatrix)
   VecX Q_N;      ///< nonlinear (Coriolis, centripetal) term (nonlinearEffects)
   VecX tau;      ///< output of inverseDynamics
-  MatX L;        ///< sparse factor with M = L^T L (forwardDynamics)
+  /// Factor of M with M = U U^T, U upper triangular with the tree's
+  /// sparsity (no fill-in: Featherstone's L^T L with L = U^T).
+  MatX U;
   VecX u_dot;    ///< output of forwardDynamics
 };
 
