@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -207,20 +208,21 @@ int main(int argc, char** argv) {
   app.add_option("--drift", drift_seconds, "simulate free drift for this many seconds (needs --state, --output)");
   app.add_option("--output", output_dir, "output directory for --drift");
   app.add_flag("--quiet", quiet, "no progress or summary lines");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;
 
   return srw::apps::runApp("srmodel", [&] {
+    // Everything is read and checked before anything is written.
+    if (drift_seconds < 0.0) throw std::invalid_argument("--drift: must be positive");
+    if (drift_seconds > 0.0 && (state_file.empty() || output_dir.empty()))
+      throw std::invalid_argument("--drift needs --state and --output");
     const srw::Model model = srw::loadRobotFile(robot_file);
+    std::optional<srw::RobotState> state;
+    if (!state_file.empty()) state = srw::loadStateFile(model, state_file);
     if (!mjcf_file.empty()) srw::writeFileAtomically(mjcf_file, srw::exportMjcf(model));
     if (!urdf_file.empty()) srw::writeFileAtomically(urdf_file, srw::exportUrdf(model));
-    if (drift_seconds < 0.0) throw std::invalid_argument("--drift: must be positive");
-    if (drift_seconds > 0.0) {
-      if (state_file.empty() || output_dir.empty())
-        throw std::invalid_argument("--drift needs --state and --output");
-      return drift(model, srw::loadStateFile(model, state_file), drift_seconds, output_dir, quiet);
-    }
-    if (!state_file.empty()) {
-      std::cout << evaluate(model, srw::loadStateFile(model, state_file)).dump(2) << "\n";
+    if (drift_seconds > 0.0) return drift(model, *state, drift_seconds, output_dir, quiet);
+    if (state) {
+      std::cout << evaluate(model, *state).dump(2) << "\n";
     } else if (mjcf_file.empty() && urdf_file.empty()) {
       printSummary(model, std::cout);
     }

@@ -1,17 +1,49 @@
 #include "core/model_export.hpp"
 
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "core/rotation.hpp"
 
 namespace srw {
 namespace {
 
-std::string xmlName(const std::string& name) {
-  std::string out = name;
-  for (char& c : out)
-    if (c == '/') c = '_';
+std::string escapeXml(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
   return out;
+}
+
+// Exported names: '/' becomes '_' (ROS tools dislike '/'), made unique by a
+// numeric suffix where that mapping, or a link called "tool", would merge
+// two names; escaped for XML attributes.
+struct ExportNames {
+  std::vector<std::string> body;  ///< per body (also its joint's name)
+  std::vector<std::string> tool;  ///< per arm
+};
+
+ExportNames exportNames(const Model& model) {
+  std::set<std::string> taken;
+  auto unique = [&taken](std::string name) {
+    for (char& c : name)
+      if (c == '/') c = '_';
+    std::string candidate = name;
+    for (int suffix = 2; !taken.insert(candidate).second; ++suffix) candidate = name + "_" + std::to_string(suffix);
+    return escapeXml(candidate);
+  };
+  ExportNames names;
+  for (const Body& body : model.bodies) names.body.push_back(unique(body.name));
+  for (const Arm& arm : model.arms) names.tool.push_back(unique(arm.name + "_tool"));
+  return names;
 }
 
 std::string numbers(std::initializer_list<double> values) {
@@ -64,26 +96,26 @@ std::string fullInertia(const Mat3& I) {
   return numbers({I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)});
 }
 
-void mjcfBody(std::ostringstream& out, const Model& model, int k, int depth) {
+void mjcfBody(std::ostringstream& out, const Model& model, const ExportNames& names, int k, int depth) {
   const Body& body = model.bodies[k];
   const std::string indent(2 * depth, ' ');
   const Eigen::Vector4d q = quaternionFromRotation(body.R_PJ);
-  out << indent << "<body name=\"" << xmlName(body.name) << "\" pos=\"" << vec(body.p_PJ) << "\" quat=\""
+  out << indent << "<body name=\"" << names.body[k] << "\" pos=\"" << vec(body.p_PJ) << "\" quat=\""
       << numbers({q[0], q[1], q[2], q[3]}) << "\">\n";
   const std::string inner(2 * depth + 2, ' ');
   if (k == 0)
-    out << inner << "<freejoint name=\"" << xmlName(body.name) << "\"/>\n";
+    out << inner << "<freejoint name=\"" << names.body[k] << "\"/>\n";
   else
-    out << inner << "<joint name=\"" << xmlName(body.name) << "\" type=\"hinge\" axis=\"" << vec(body.axis_L)
+    out << inner << "<joint name=\"" << names.body[k] << "\" type=\"hinge\" axis=\"" << vec(body.axis_L)
         << "\"/>\n";
   out << inner << "<inertial pos=\"" << vec(body.p_LCm) << "\" mass=\"" << numbers({body.mass})
       << "\" fullinertia=\"" << fullInertia(body.I_Cm_L) << "\"/>\n";
   mjcfGeoms(out, body, inner);
-  for (const Arm& arm : model.arms)
-    if (arm.bodies.back() == k)
-      out << inner << "<site name=\"" << xmlName(arm.name) << "_tool\" pos=\"" << vec(arm.p_LTool) << "\"/>\n";
+  for (std::size_t a = 0; a < model.arms.size(); ++a)
+    if (model.arms[a].bodies.back() == k)
+      out << inner << "<site name=\"" << names.tool[a] << "\" pos=\"" << vec(model.arms[a].p_LTool) << "\"/>\n";
   for (std::size_t c = 0; c < model.bodies.size(); ++c)
-    if (model.bodies[c].parent == k) mjcfBody(out, model, static_cast<int>(c), depth + 1);
+    if (model.bodies[c].parent == k) mjcfBody(out, model, names, static_cast<int>(c), depth + 1);
   out << indent << "</body>\n";
 }
 
@@ -134,17 +166,18 @@ void urdfGeoms(std::ostringstream& out, const Body& body) {
 
 std::string exportMjcf(const Model& model) {
   std::ostringstream out;
-  out << "<!-- Exported by the space-robot workbench from " << model.source << ". SI units. -->\n"
-      << "<mujoco model=\"" << model.name << "\">\n"
+  out << "<!-- Exported by the space-robot workbench from " << escapeXml(model.source) << ". SI units. -->\n"
+      << "<mujoco model=\"" << escapeXml(model.name) << "\">\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"false\" boundmass=\"0\" "
          "boundinertia=\"0\"/>\n"
       << "  <option gravity=\"0 0 0\" timestep=\"0.001\" integrator=\"RK4\">\n"
       << "    <flag contact=\"disable\"/>\n  </option>\n"
       << "  <worldbody>\n";
-  mjcfBody(out, model, 0, 2);
+  const ExportNames names = exportNames(model);
+  mjcfBody(out, model, names, 0, 2);
   out << "  </worldbody>\n  <actuator>\n";
   for (std::size_t k = 1; k < model.bodies.size(); ++k)
-    out << "    <motor name=\"" << xmlName(model.bodies[k].name) << "\" joint=\"" << xmlName(model.bodies[k].name)
+    out << "    <motor name=\"" << names.body[k] << "\" joint=\"" << names.body[k]
         << "\" gear=\"1\"/>\n";
   out << "  </actuator>\n</mujoco>\n";
   return out.str();
@@ -152,33 +185,39 @@ std::string exportMjcf(const Model& model) {
 
 std::string exportUrdf(const Model& model) {
   std::ostringstream out;
-  out << "<?xml version=\"1.0\"?>\n<!-- Exported by the space-robot workbench from " << model.source
+  out << "<?xml version=\"1.0\"?>\n<!-- Exported by the space-robot workbench from " << escapeXml(model.source)
       << ". SI units. The base is free-floating: add a floating root joint in the consuming tool. -->\n"
-      << "<robot name=\"" << model.name << "\">\n";
-  for (const Body& body : model.bodies) {
-    out << "  <link name=\"" << xmlName(body.name) << "\">\n";
+      << "<robot name=\"" << escapeXml(model.name) << "\">\n";
+  const ExportNames names = exportNames(model);
+  for (std::size_t k = 0; k < model.bodies.size(); ++k) {
+    const Body& body = model.bodies[k];
+    out << "  <link name=\"" << names.body[k] << "\">\n";
     urdfInertial(out, body);
     urdfGeoms(out, body);
     out << "  </link>\n";
     if (body.parent < 0) continue;
     const JointLimits& limits = body.limits;
     const bool bounded = limits.position_min && limits.position_max;
-    out << "  <joint name=\"" << xmlName(body.name) << "\" type=\"" << (bounded ? "revolute" : "continuous")
-        << "\">\n    <parent link=\"" << xmlName(model.bodies[body.parent].name) << "\"/>\n    <child link=\""
-        << xmlName(body.name) << "\"/>\n    <origin xyz=\"" << vec(body.p_PJ) << "\" rpy=\""
+    out << "  <joint name=\"" << names.body[k] << "\" type=\"" << (bounded ? "revolute" : "continuous")
+        << "\">\n    <parent link=\"" << names.body[body.parent] << "\"/>\n    <child link=\""
+        << names.body[k] << "\"/>\n    <origin xyz=\"" << vec(body.p_PJ) << "\" rpy=\""
         << vec(rollPitchYawFromRotation(body.R_PJ)) << "\"/>\n    <axis xyz=\"" << vec(body.axis_L) << "\"/>\n";
+    // Only the limits the robot file gives: URDF readers take a written 0 as
+    // a real limit, so an unknown effort or velocity is left out.
     if (bounded || limits.torque || limits.rate) {
       out << "    <limit";
       if (bounded) out << " lower=\"" << numbers({*limits.position_min}) << "\" upper=\"" << numbers({*limits.position_max}) << "\"";
-      out << " effort=\"" << numbers({limits.torque.value_or(0.0)}) << "\" velocity=\""
-          << numbers({limits.rate.value_or(0.0)}) << "\"/>\n";
+      if (limits.torque) out << " effort=\"" << numbers({*limits.torque}) << "\"";
+      if (limits.rate) out << " velocity=\"" << numbers({*limits.rate}) << "\"";
+      out << "/>\n";
     }
     out << "  </joint>\n";
   }
-  for (const Arm& arm : model.arms) {
-    out << "  <link name=\"" << xmlName(arm.name) << "_tool\"/>\n  <joint name=\"" << xmlName(arm.name)
-        << "_tool\" type=\"fixed\">\n    <parent link=\"" << xmlName(model.bodies[arm.bodies.back()].name)
-        << "\"/>\n    <child link=\"" << xmlName(arm.name) << "_tool\"/>\n    <origin xyz=\"" << vec(arm.p_LTool)
+  for (std::size_t a = 0; a < model.arms.size(); ++a) {
+    const Arm& arm = model.arms[a];
+    out << "  <link name=\"" << names.tool[a] << "\"/>\n  <joint name=\"" << names.tool[a]
+        << "\" type=\"fixed\">\n    <parent link=\"" << names.body[arm.bodies.back()]
+        << "\"/>\n    <child link=\"" << names.tool[a] << "\"/>\n    <origin xyz=\"" << vec(arm.p_LTool)
         << "\" rpy=\"0 0 0\"/>\n  </joint>\n";
   }
   out << "</robot>\n";

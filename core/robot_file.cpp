@@ -31,10 +31,10 @@ Mat3 readInertiaMatrix(const YamlField& inertia) {
   return I;
 }
 
-Vec3 readAxis(const YamlField& field) {
+Vec3 readAxis(const YamlField& field, const std::string& what) {
   const Vec3 axis = field.vec3();
   const double norm = axis.norm();
-  if (!(norm > 1e-12)) field.fail("joint axis must be non-zero");
+  if (!(norm > 1e-12)) field.fail(what + " must be non-zero");
   return axis / norm;
 }
 
@@ -70,7 +70,7 @@ std::vector<CollisionShape> readCollision(const YamlField& list) {
       shape.radius = item["radius"].positiveNumber();
       shape.length = item["length"].positiveNumber();
       shape.center = item.has("center") ? item["center"].vec3() : Vec3::Zero();
-      shape.axis = item.has("axis") ? readAxis(item["axis"]) : Vec3::UnitZ();
+      shape.axis = item.has("axis") ? readAxis(item["axis"], "cylinder axis") : Vec3::UnitZ();
     } else if (kind == "box") {
       item.allowOnly({"shape", "size", "center", "rpy_deg", "quaternion"});
       shape.type = CollisionShape::Type::Box;
@@ -100,11 +100,14 @@ JointLimits readLimits(const YamlField& map, JointLimits limits) {
     if (auto field = map.optional(key)) {
       const std::vector<double> range = field->numbers(2);
       const double scale = std::string(key) == "position_deg" ? kPi / 180.0 : 1.0;
-      if (!(range[0] < range[1])) field->fail("expected [min, max] with min < max");
+      if (!(range[0] < range[1]))
+        field->fail("expected [min, max] with min < max, got [" + field->at(0).string() + ", " +
+                    field->at(1).string() + "]");
       limits.position_min = range[0] * scale;
       limits.position_max = range[1] * scale;
     }
   }
+  if (map.has("rate") && map.has("rate_deg")) map.fail("give either 'rate' (rad/s) or 'rate_deg', not both");
   if (auto field = map.optional("rate")) limits.rate = field->positiveNumber();
   if (auto field = map.optional("rate_deg")) limits.rate = field->positiveNumber() * kPi / 180.0;
   if (auto field = map.optional("torque")) limits.torque = field->positiveNumber();
@@ -213,7 +216,7 @@ Model loadRobotFile(const std::string& file_name) {
       const Vec3 offset = joint["offset"].vec3();
       body.p_PJ = j == 0 ? Vec3(p_BMount + R_BMount * offset) : offset;
       body.R_PJ = j == 0 ? R_BMount : Mat3::Identity();
-      body.axis_L = readAxis(joint["axis"]);
+      body.axis_L = readAxis(joint["axis"], "joint axis");
       body.limits = joint.has("limits") ? readLimits(joint["limits"], arm_limits) : arm_limits;
       readMassProperties(link, body, /*default_about_origin=*/true);
       if (auto collision = link.optional("collision")) body.collision = readCollision(*collision);
@@ -227,6 +230,7 @@ Model loadRobotFile(const std::string& file_name) {
         const std::string first = pair.at(0).string(), second = pair.at(1).string();
         for (const std::string& name : {first, second})
           if (!link_names.count(name)) pair.fail("no link named '" + name + "' in arm '" + arm.name + "'");
+        if (first == second) pair.fail("a link cannot be paired with itself ('" + first + "')");
         arm.allowed_collisions.emplace_back(first, second);
       }
     }

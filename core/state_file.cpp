@@ -24,6 +24,9 @@ void readJointValues(const Model& model, const YamlField& joints, const std::str
       for (std::size_t j = 0; j < values.size(); ++j) out[arm.first_joint + j] = values[j] * scale;
     }
   } else if (auto all = joints.optional(all_key)) {
+    for (const Arm& arm : model.arms)
+      if (arm.bodies.size() != model.arms.front().bodies.size())
+        all->fail("'" + all_key + "' needs arms with equal joint counts; give '" + key + "' per arm");
     for (const Arm& arm : model.arms) {
       const std::vector<double> values = all->numbers(static_cast<int>(arm.bodies.size()));
       for (std::size_t j = 0; j < values.size(); ++j) out[arm.first_joint + j] = values[j] * scale;
@@ -61,7 +64,7 @@ RobotState readRobotState(const Model& model, const YamlField& map) {
     joints->allowOnly({"unit", "positions", "rates", "all_arms_positions", "all_arms_rates"});
     const YamlField unit_field = (*joints)["unit"];
     const std::string unit = unit_field.string();
-    if (unit != "deg" && unit != "rad") unit_field.fail("expected 'deg' or 'rad'");
+    if (unit != "deg" && unit != "rad") unit_field.fail("expected 'deg' or 'rad', got '" + unit + "'");
     const double scale = unit == "deg" ? kDegree : 1.0;
     readJointValues(model, *joints, "positions", scale, state.q.tail(model.nj));
     readJointValues(model, *joints, "rates", scale, state.u.tail(model.nj));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace srw {
@@ -18,6 +19,7 @@ bool YamlField::has(const std::string& key) const {
 YamlField YamlField::operator[](const std::string& key) const {
   if (!node_.IsMap()) fail("expected a map with the key '" + key + "'");
   const std::string child = path_.empty() ? key : path_ + "." + key;
+  if (node_[key] && node_[key].IsNull()) throw InputError(*file_, child, "has no value");
   if (!has(key)) throw InputError(*file_, child, "missing (required)");
   return YamlField(node_[key], child, file_);
 }
@@ -98,8 +100,13 @@ Vec3 YamlField::vec3() const {
 
 void YamlField::allowOnly(std::initializer_list<const char*> allowed) const {
   if (!node_.IsMap()) fail("expected a map");
+  std::set<std::string> seen;
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
+    // yaml-cpp keeps both entries of a repeated key and reads the first:
+    // a silent surprise, so refuse it.
+    if (!seen.insert(key).second)
+      throw InputError(*file_, path_.empty() ? key : path_ + "." + key, "duplicate key");
     bool known = false;
     for (const char* name : allowed) known = known || key == name;
     if (!known) {

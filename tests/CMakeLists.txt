@@ -34,6 +34,10 @@ function(srw_add_test_folder folder)
 endfunction()
 
 srw_add_test_folder(core srw_core)
+# The command-line tests run the apps: build them first.
+if(TARGET core_test_srmodel_cli)
+  add_dependencies(core_test_srmodel_cli srmodel)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/collision/CMakeLists.txt)
   add_subdirectory(collision)
 endif()

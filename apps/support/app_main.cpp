@@ -21,4 +21,14 @@ int runApp(const char* app_name, const std::function<int()>& body) {
   }
 }
 
+std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the usage error
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  return std::nullopt;
+}
+
 }  // namespace srw::apps

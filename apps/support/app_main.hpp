@@ -4,7 +4,9 @@
 /// negative outcome the app reports itself (a collision found, a target out
 /// of reach), 2 bad input or usage (the message names file, field and what is
 /// wrong), 3 an internal failure.
+#include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 
 namespace srw::apps {
 
@@ -16,5 +18,10 @@ constexpr int kExitInternal = 3;
 /// Runs `body` and maps exceptions to messages on stderr and exit codes:
 /// srw::InputError, std::invalid_argument -> 2; anything else -> 3.
 int runApp(const char* app_name, const std::function<int()>& body);
+
+/// Parses the command line. Returns an exit code when the app should stop
+/// now: 0 after --help, kExitBadInput (2) for a usage error (CLI11's own
+/// codes would break the contract above); std::nullopt to go on.
+std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv);
 
 }  // namespace srw::apps

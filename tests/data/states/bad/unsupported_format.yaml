@@ -1,0 +1,2 @@
+# Defect: The format is srw-state/2.
+format: srw-state/2
