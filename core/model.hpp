@@ -134,8 +134,11 @@ struct Model {
   int bodyIndex(const std::string& name) const;
 };
 
-/// Workspace for one evaluation. Create one per thread with `Data(model)`.
-/// Quantities are valid after the algorithm that documents them has run.
+/// Workspace for one evaluation. Create one per thread with `Data(model)`,
+/// and use it only with that model. Quantities are valid after the
+/// algorithm that documents them has run; they are outputs: read them, copy
+/// them, but do not write into them (massMatrix, for one, writes only the
+/// structurally non-zero entries of M and relies on the zeros of the rest).
 struct Data {
   explicit Data(const Model& model);
 
