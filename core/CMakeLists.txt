@@ -10,6 +10,7 @@ add_library(srw_core
   state_file.cpp
   output_file.cpp
   model_export.cpp
+  joint_trajectory.cpp
   yaml_field.cpp
   robot_file.cpp
 )
