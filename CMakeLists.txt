@@ -43,6 +43,9 @@ set(SRW_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_subdirectory(core)
 add_subdirectory(collision)
 add_subdirectory(control)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/control/tuning/CMakeLists.txt)
+  add_subdirectory(control/tuning)  # srw_tuning: gain tuning (NLopt) on the executor
+endif()
 add_subdirectory(planning)
 add_subdirectory(apps)
 

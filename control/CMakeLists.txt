@@ -1,1 +1,15 @@
-# Filled in by its own issue; nothing here yet.
+# srw_control: the paper's Lyapunov tracking law, its control model, the
+# reference trajectories and their file format, scenario files and the
+# closed-loop executor engine (no file output: apps/srexec writes files).
+add_library(srw_control
+  control_coordinates.cpp
+  control_model.cpp
+  tracking_law.cpp
+  reference.cpp
+  simulation.cpp
+  scenario.cpp
+  execution_report.cpp
+)
+target_include_directories(srw_control PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(srw_control PUBLIC srw_core PRIVATE nlohmann_json::nlohmann_json srw_warnings)
+target_compile_features(srw_control PUBLIC cxx_std_17)

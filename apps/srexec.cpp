@@ -1,0 +1,119 @@
+// srexec: run a closed-loop scenario (the paper's Lyapunov tracking law on the
+// full nonlinear free-floating plant) and write its time history, summary and
+// plots. See --help.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "apps/support/app_main.hpp"
+#include "apps/support/gnuplot.hpp"
+#include "control/execution_report.hpp"
+#include "control/scenario.hpp"
+#include "control/simulation.hpp"
+#include "core/output_file.hpp"
+
+namespace {
+
+using namespace srw;
+
+// A progress line on a terminal, shown only once a run has taken a second.
+class Progress {
+ public:
+  Progress(bool enabled, double duration) : enabled_(enabled && isatty(fileno(stderr))), duration_(duration) {}
+  void update(double t) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed < 1.0 || std::chrono::duration<double>(now - last_).count() < 0.2) return;
+    last_ = now;
+    shown_ = true;
+    std::fprintf(stderr, "\rsrexec: simulated %6.2f / %.2f s (%3.0f%%), %.1f s wall", t, duration_,
+                 100.0 * t / duration_, elapsed);
+  }
+  void finish() {
+    if (shown_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_, shown_ = false;
+  double duration_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int execute(const std::string& scenario_file, const std::string& output_dir, bool quiet) {
+  const LoadedScenario loaded = loadScenarioFile(scenario_file);
+  const Model& model = loaded.model;
+  const Scenario& scenario = loaded.scenario;
+
+  Progress progress(!quiet, scenario.simulation.duration);
+  RunOptions options;
+  options.progress = [&progress](double t) { progress.update(t); };
+  const SimulationResult result = simulate(model, scenario, options);
+  progress.finish();
+
+  StagedDirectory out(output_dir);
+  writeFileAtomically(out.file("history.csv"), historyCsv(model, result));
+  writeFileAtomically(out.file("summary.json"), summaryJson(model, scenario, result));
+  writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
+  std::string error = "nothing to plot (fewer than two recorded instants)";
+  const bool plotted = result.history.size() >= 2 &&
+                       apps::runGnuplot(plotScript(model, scenario, out.path(), "history.csv"), error);
+  out.commit();
+
+  if (!quiet) {
+    std::printf("srexec: %s: %s after %.3f s simulated (%.3f s wall, real-time factor %.0f)\n", scenario.name.c_str(),
+                statusName(result.status), result.end_time, result.wall_time, result.real_time_factor);
+    if (!result.message.empty()) std::printf("srexec: %s\n", result.message.c_str());
+    double peak_base = 0.0, peak_joint = 0.0;
+    for (std::size_t i = 0; i < result.actuators.size(); ++i)
+      (i < 3 ? peak_base : peak_joint) = std::max(i < 3 ? peak_base : peak_joint, result.actuators[i].peak_applied);
+    std::printf("srexec: final error max %.3e rad (attitude %.3e, joints %.3e): %s %.1e rad", result.max_final_error,
+                result.max_final_attitude_error, result.max_final_joint_error,
+                result.converged ? "converged below" : "NOT below", scenario.analysis.precision);
+    if (result.converged) std::printf(" from t = %.3f s on", result.precision_time);
+    std::printf("%s\n", scenario.controller.attitude_control ? "" : " (free base: attitude not controlled)");
+    std::printf("srexec: settling time (%.1e rad band) %.3f s; peak torque base %.3f N m, joints %.3f N m; limits %s; "
+                "saturated %.1f%% of the time; applied-torque sign changes %d\n",
+                scenario.analysis.settling_band, result.settling_time, peak_base, peak_joint,
+                result.limits_respected ? "respected" : "EXCEEDED", 100.0 * result.saturated_fraction,
+                result.sign_changes);
+    std::printf("srexec: momentum drift: linear %.2e kg m/s, angular balance %.2e kg m^2/s\n",
+                result.linear_momentum_drift, result.angular_momentum_drift);
+    std::printf("srexec: results in %s/ (history.csv, summary.json%s)\n", output_dir.c_str(),
+                plotted ? ", plots *.png" : "");
+    if (plotted)
+      for (const PlotFile& plot : plotFiles(model))
+        std::printf("  %-28s %s\n", plot.name.c_str(), plot.title.c_str());
+  }
+  if (!plotted) std::fprintf(stderr, "srexec: no plots: %s\n", error.c_str());
+  return result.status == SimulationResult::Status::Completed ? apps::kExitOk : apps::kExitOutcome;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "srexec: run a closed-loop scenario (Lyapunov tracking law, full nonlinear free-floating plant).\n"
+      "  srexec SCENARIO.yaml --output DIR [--quiet]\n"
+      "Writes DIR/history.csv, DIR/summary.json, DIR/scenario.yaml and PNG plots.\n"
+      "Exit codes: 0 run completed, 1 run ended early (attitude singularity, divergence, integrator\n"
+      "failure; outputs still written), 2 bad input, 3 internal error."};
+  std::string scenario_file, output_dir;
+  bool quiet = false;
+  app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1)")->required();
+  app.add_option("--output,-o", output_dir, "output directory (replaced when the run is complete)")->required();
+  app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
+  if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;
+  return srw::apps::runApp("srexec", [&] { return execute(scenario_file, output_dir, quiet); });
+}

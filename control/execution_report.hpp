@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// What an executor run reports, as text: the CSV time history, the summary
+/// JSON and the gnuplot script of its plots. srexec writes them; the gain
+/// tuner reuses them for its tuned run. No file access here.
+#include <string>
+#include <vector>
+
+#include "control/simulation.hpp"
+
+namespace srw {
+
+/// The time history, one row per recorded instant (SI units in the column
+/// names): time_s; per control coordinate `<name>_rad`, `<name>_rate_rad_s`,
+/// `<name>_ref_rad`, `<name>_error_rad`; per actuator `<name>_cmd_Nm`
+/// (commanded) and `<name>_Nm` (applied); `V` (1/2 s^T K s, rad^2/s^3);
+/// `max_attitude_error_rad` and per arm `<arm>_max_error_rad`; linear
+/// momentum, angular momentum about the centre of mass and external angular
+/// impulse (x, y, z, inertial); kinetic_energy_J; base position (m).
+std::string historyCsv(const Model& model, const SimulationResult& result);
+
+/// The summary (pretty JSON): scenario settings, status, convergence, per
+/// coordinate initial/final/peak error and settling time, per actuator peak
+/// commanded/applied torque, saturated fraction and sign changes, the
+/// Lyapunov function's behaviour, momentum drifts, wall time and real-time
+/// factor. NaN and infinity are written as null.
+std::string summaryJson(const Model& model, const Scenario& scenario, const SimulationResult& result);
+
+/// A plot of the run.
+struct PlotFile {
+  std::string name;   ///< file name (PNG)
+  std::string title;  ///< what it shows
+};
+
+/// The plots `plotScript` draws: the paper's figures 2-5 (base attitude,
+/// joints 1/3/5 of arm `arm`, base torques, joint torques of `arm`), V(t)
+/// and the errors on a log scale.
+std::vector<PlotFile> plotFiles(const Model& model, int arm = 0);
+
+/// A gnuplot script (pngcairo) that reads `directory/csv_name` (written by
+/// historyCsv) and writes the plotFiles() into `directory`.
+std::string plotScript(const Model& model, const Scenario& scenario, const std::string& directory,
+                       const std::string& csv_name, int arm = 0);
+
+}  // namespace srw

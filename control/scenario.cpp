@@ -1,0 +1,315 @@
+#include "control/scenario.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "control/control_coordinates.hpp"
+#include "core/joint_trajectory.hpp"
+#include "core/kinematics.hpp"
+#include "core/robot_file.hpp"
+#include "core/rotation.hpp"
+#include "core/state_file.hpp"
+
+namespace srw {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+std::string resolvePath(const std::string& scenario_file, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(scenario_file).parent_path() / p).lexically_normal().string();
+}
+
+bool isWord(const YamlField& field, const char* word) {
+  return field.node().IsScalar() && field.node().Scalar() == word;
+}
+
+std::string choice(const YamlField& field, std::initializer_list<const char*> options) {
+  const std::string value = field.string();
+  std::string list;
+  for (const char* option : options) {
+    if (value == option) return value;
+    list += std::string(list.empty() ? "" : ", ") + option;
+  }
+  field.fail("unknown value '" + value + "' (expected one of: " + list + ")");
+}
+
+// `validate(value, field)` checks one entry (sign conventions differ by use).
+template <typename Check>
+VecX readBaseAndJoints(const Model& model, const YamlField& map, bool robot_torques_allowed, Check check) {
+  map.allowOnly({"base", "joints"});
+  VecX values(3 + model.nj);
+  const YamlField base = map["base"];
+  if (base.isSequence()) {
+    const std::vector<double> v = base.numbers(3);
+    for (int i = 0; i < 3; ++i) {
+      check(v[i], base.at(i));
+      values[i] = v[i];
+    }
+  } else {
+    const double v = base.number();
+    check(v, base);
+    values.head<3>().setConstant(v);
+  }
+  const YamlField joints = map["joints"];
+  if (robot_torques_allowed && isWord(joints, "robot")) {
+    for (int j = 0; j < model.nj; ++j) {
+      const Body& body = model.bodies[model.joint_body[j]];
+      if (!body.limits.torque)
+        joints.fail("the robot file gives no torque limit for the joint of " + body.name);
+      values[3 + j] = *body.limits.torque;
+    }
+  } else if (joints.isSequence()) {
+    if (joints.size() != model.arms.size())
+      joints.fail("expected one list per arm (" + std::to_string(model.arms.size()) + "), got " +
+                  std::to_string(joints.size()));
+    for (std::size_t a = 0; a < model.arms.size(); ++a) {
+      const Arm& arm = model.arms[a];
+      const YamlField list = joints.at(a);
+      const std::vector<double> v = list.numbers(static_cast<int>(arm.bodies.size()));
+      for (std::size_t j = 0; j < v.size(); ++j) {
+        check(v[j], list.at(j));
+        values[3 + arm.first_joint + j] = v[j];
+      }
+    }
+  } else if (joints.node().IsMap()) {
+    joints.allowOnly({"all_arms"});
+    const YamlField all = joints["all_arms"];
+    for (const Arm& arm : model.arms) {
+      const std::vector<double> v = all.numbers(static_cast<int>(arm.bodies.size()));
+      for (std::size_t j = 0; j < v.size(); ++j) {
+        check(v[j], all.at(j));
+        values[3 + arm.first_joint + j] = v[j];
+      }
+    }
+  } else {
+    const double v = joints.number();
+    check(v, joints);
+    values.tail(model.nj).setConstant(v);
+  }
+  return values;
+}
+
+VecX readLimits(const Model& model, const YamlField& field, bool rate) {
+  const double none = kInfinity;
+  if (isWord(field, "none")) return VecX::Constant(3 + model.nj, none);
+  return readBaseAndJoints(model, field, !rate, [rate](double v, const YamlField& at) {
+    if (rate ? !(v > 0.0) : v < 0.0)
+      at.fail(rate ? "rate limits must be positive" : "torque limits must not be negative (0 = no actuator)");
+  });
+}
+
+RobotState readState(const Model& model, const YamlField& map) {
+  if (!map.node().IsMap()) map.fail("expected a state map with 'base' and/or 'joints'");
+  map.allowOnly({"base", "joints"});
+  return readRobotState(model, map);
+}
+
+}  // namespace
+
+MatX readGainMatrix(const Model& model, const YamlField& field) {
+  const int n = 3 + model.nj;
+  auto positive = [](double v, const YamlField& at) {
+    if (!(v > 0.0)) at.fail("gains must be positive");
+  };
+  if (field.node().IsScalar()) {
+    const double v = field.positiveNumber();
+    return v * MatX::Identity(n, n);
+  }
+  if (!field.node().IsMap()) field.fail("expected a number, {diagonal: [...]}, {base: .., joints: ..} or {matrix: [[...]]}");
+  if (field.has("diagonal")) {
+    field.allowOnly({"diagonal"});
+    const YamlField diagonal = field["diagonal"];
+    const std::vector<double> v = diagonal.numbers(n);
+    VecX d(n);
+    for (int i = 0; i < n; ++i) {
+      positive(v[i], diagonal.at(i));
+      d[i] = v[i];
+    }
+    return d.asDiagonal();
+  }
+  if (field.has("matrix")) {
+    field.allowOnly({"matrix"});
+    const YamlField rows = field["matrix"];
+    if (rows.size() != static_cast<std::size_t>(n))
+      rows.fail("expected " + std::to_string(n) + " rows, got " + std::to_string(rows.size()));
+    MatX A(n, n);
+    for (int r = 0; r < n; ++r) {
+      const std::vector<double> v = rows.at(r).numbers(n);
+      for (int c = 0; c < n; ++c) A(r, c) = v[c];
+    }
+    return A;
+  }
+  return readBaseAndJoints(model, field, false, positive).asDiagonal();
+}
+
+TrackingGains readGains(const Model& model, const YamlField& map) {
+  const int n = 3 + model.nj;
+  TrackingGains gains;
+  gains.K = readGainMatrix(model, map["K"]);
+  gains.Lambda = MatX::Identity(n, n);
+  if (auto lambda = map.optional("Lambda")) gains.Lambda = readGainMatrix(model, *lambda);
+  try {
+    validateGains(gains, n);
+  } catch (const std::invalid_argument& error) {
+    map.fail(error.what());
+  }
+  return gains;
+}
+
+TrackingGains loadGainsFile(const Model& model, const std::string& file_name) {
+  const YamlField root = loadYamlFile(file_name);
+  root.allowOnly({"format", "K", "Lambda"});
+  if (auto format = root.optional("format"))
+    if (format->string() != "srw-gains/1")
+      format->fail("unsupported format '" + format->string() + "' (expected srw-gains/1)");
+  return readGains(model, root);
+}
+
+std::string formatGainsYaml(const Model& model, const TrackingGains& gains) {
+  validateGains(gains, 3 + model.nj);
+  const std::vector<std::string> names = controlCoordinateNames(model);
+  std::string out = "# Gains of the tracking law Tc = Mc (K e_dot + Lambda s + Theta_d_dd), s = e_dot + K e [1/s].\n";
+  out += "# Coordinate order:";
+  for (const std::string& name : names) out += " " + name;
+  out += "\nformat: srw-gains/1\n";
+  char buffer[40];
+  auto matrix = [&](const char* key, const MatX& A) {
+    out += key;
+    const bool diagonal = (A - MatX(A.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
+    if (diagonal) {
+      out += ": {diagonal: [";
+      for (int i = 0; i < A.rows(); ++i) {
+        std::snprintf(buffer, sizeof buffer, "%s%.17g", i ? ", " : "", A(i, i));
+        out += buffer;
+      }
+      out += "]}\n";
+      return;
+    }
+    out += ":\n  matrix:\n";
+    for (int r = 0; r < A.rows(); ++r) {
+      out += "    - [";
+      for (int c = 0; c < A.cols(); ++c) {
+        std::snprintf(buffer, sizeof buffer, "%s%.17g", c ? ", " : "", A(r, c));
+        out += buffer;
+      }
+      out += "]\n";
+    }
+  };
+  matrix("K", gains.K);
+  matrix("Lambda", gains.Lambda);
+  return out;
+}
+
+LoadedScenario loadScenarioFile(const std::string& file_name) {
+  const YamlField root = loadYamlFile(file_name);
+  root.allowOnly({"format", "name", "description", "robot", "initial_state", "reference", "controller", "simulation",
+                  "analysis"});
+  const YamlField format = root["format"];
+  if (format.string() != "srw-scenario/1")
+    format.fail("unsupported format '" + format.string() + "' (expected srw-scenario/1)");
+
+  LoadedScenario loaded;
+  Scenario& scenario = loaded.scenario;
+  scenario.source = file_name;
+  scenario.name = root.has("name") ? root["name"].string()
+                                   : std::filesystem::path(file_name).stem().string();
+  const YamlField robot = root["robot"];
+  scenario.robot_file = resolvePath(file_name, robot.string());
+  if (!std::filesystem::exists(scenario.robot_file))
+    robot.fail("robot file '" + scenario.robot_file + "' does not exist");
+  loaded.model = loadRobotFile(scenario.robot_file);
+  const Model& model = loaded.model;
+  const int n = 3 + model.nj;
+
+  scenario.initial_state = readState(model, root["initial_state"]);
+
+  const YamlField reference = root["reference"];
+  reference.allowOnly({"setpoint", "trajectory"});
+  if (reference.has("setpoint") == reference.has("trajectory"))
+    reference.fail("give exactly one of 'setpoint' and 'trajectory'");
+  if (auto setpoint = reference.optional("setpoint")) {
+    const RobotState state = readState(model, *setpoint);
+    if (state.u.cwiseAbs().maxCoeff() != 0.0) setpoint->fail("a set-point has no rates or velocities");
+    VecX theta(n);
+    controlCoordinates(model, state.q, theta);
+    scenario.reference = Reference::setpoint(theta);
+  } else {
+    const YamlField trajectory = reference["trajectory"];
+    const std::string path = resolvePath(file_name, trajectory.string());
+    scenario.reference = Reference::trajectory(model, readJointTrajectoryCsv(path), path);
+  }
+
+  const YamlField controller = root["controller"];
+  controller.allowOnly({"gains", "control_model", "base_attitude", "period", "model_update_interval",
+                        "torque_limits", "torque_rate_limits"});
+  ControllerSettings& control = scenario.controller;
+  const YamlField gains = controller["gains"];
+  if (gains.has("file")) {
+    gains.allowOnly({"file"});
+    control.gains = loadGainsFile(model, resolvePath(file_name, gains["file"].string()));
+  } else {
+    gains.allowOnly({"K", "Lambda"});
+    control.gains = readGains(model, gains);
+  }
+  control.model_kind = ControlModelKind::Paper;
+  if (auto kind = controller.optional("control_model"))
+    control.model_kind =
+        choice(*kind, {"paper", "zero_linear_momentum"}) == "paper" ? ControlModelKind::Paper : ControlModelKind::ZeroLinearMomentum;
+  if (auto attitude = controller.optional("base_attitude"))
+    control.attitude_control = choice(*attitude, {"controlled", "free"}) == "controlled";
+  control.period = controller["period"].nonNegativeNumber();
+  control.limits.torque = readLimits(model, controller["torque_limits"], false);
+  control.limits.rate = VecX::Constant(n, kInfinity);
+  if (auto rate = controller.optional("torque_rate_limits")) control.limits.rate = readLimits(model, *rate, true);
+
+  const YamlField simulation_field = root["simulation"];
+  simulation_field.allowOnly({"duration", "plant", "integrator", "step", "tolerances", "output_interval"});
+  SimulationSettings& simulation = scenario.simulation;
+  simulation.duration = simulation_field["duration"].positiveNumber();
+  if (auto plant = simulation_field.optional("plant"))
+    simulation.plant = choice(*plant, {"full", "control_model"}) == "full" ? PlantKind::FullNonlinear : PlantKind::ControlModel;
+  if (auto integrator = simulation_field.optional("integrator"))
+    simulation.integrator = choice(*integrator, {"rk4", "dormand_prince"}) == "rk4" ? IntegratorKind::RungeKutta4
+                                                                                   : IntegratorKind::DormandPrince;
+  const bool rk4 = simulation.integrator == IntegratorKind::RungeKutta4;
+  if (auto step = simulation_field.optional("step")) {
+    simulation.step = step->positiveNumber();
+  } else if (rk4) {
+    if (control.period == 0.0) simulation_field.fail("'step' is required with a continuous law (period 0)");
+    simulation.step = control.period;
+  }
+  if (auto tolerances = simulation_field.optional("tolerances")) {
+    tolerances->allowOnly({"relative", "absolute"});
+    if (auto r = tolerances->optional("relative")) simulation.adaptive.relative_tolerance = r->positiveNumber();
+    if (auto a = tolerances->optional("absolute")) simulation.adaptive.absolute_tolerance = a->positiveNumber();
+  }
+  simulation.output_interval = std::max(control.period, 0.01);
+  if (auto output = simulation_field.optional("output_interval")) simulation.output_interval = output->positiveNumber();
+  const double interval = control.period > 0.0 ? control.period : (rk4 ? simulation.step : simulation.output_interval);
+  control.model_update_interval = interval;
+  if (auto update = controller.optional("model_update_interval"))
+    control.model_update_interval = update->positiveNumber();
+  simulation.adaptive.max_step = std::min(simulation.adaptive.max_step, interval);
+  simulation.adaptive.initial_step = std::min(simulation.adaptive.initial_step, interval);
+
+  if (auto analysis_field = root.optional("analysis")) {
+    analysis_field->allowOnly({"settling_band", "precision", "sign_change_deadband"});
+    AnalysisSettings& analysis = scenario.analysis;
+    if (auto band = analysis_field->optional("settling_band")) analysis.settling_band = band->positiveNumber();
+    if (auto precision = analysis_field->optional("precision")) analysis.precision = precision->positiveNumber();
+    if (auto deadband = analysis_field->optional("sign_change_deadband"))
+      analysis.sign_change_deadband = deadband->nonNegativeNumber();
+  }
+
+  try {
+    validateScenario(model, scenario);
+  } catch (const ScenarioError& error) {
+    throw InputError(file_name, error.field(), error.problem());
+  }
+  return loaded;
+}
+
+}  // namespace srw

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Scenario files (format `srw-scenario/1`, YAML): one closed-loop run of
+/// the executor. Paths inside are relative to the scenario file's directory.
+///
+///     format: srw-scenario/1
+///     name: paper
+///     robot: ../robots/he2013.yaml
+///     initial_state:                       # a state map (core/state_file.hpp)
+///       base: {attitude_rpy_deg: [2, 3, 2]}
+///       joints: {unit: deg, all_arms_positions: [-7.02, 155.24, -142.08, -13.15, -3.37, 0, 0]}
+///     reference:                           # exactly one of:
+///       setpoint:                          #   a state map without rates
+///         base: {attitude_rpy_deg: [0, 0, 0]}
+///         joints: {unit: deg, all_arms_positions: [0, 0, 0, 0, 0, 0, 0]}
+///       # trajectory: capture.csv          #   a trajectory file (joint_trajectory.hpp)
+///     controller:
+///       gains:                             # or gains: {file: tuned.yaml} (srw-gains/1)
+///         K: {base: [1.5, 1.5, 1.5], joints: {all_arms: [1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 1.5]}}
+///         Lambda: 1                        # optional, default identity (the paper's law)
+///       control_model: paper               # or zero_linear_momentum (control_model.hpp)
+///       base_attitude: controlled          # or free: no base torque, joints only (simulation.hpp)
+///       period: 0.005                      # [s] zero-order hold; 0: continuous law
+///       model_update_interval: 0.005       # [s] Mc frozen over it; default: the period
+///       torque_limits:                     # or: none
+///         base: [100, 100, 100]            # [N m] about the base axes; 0 = no actuator
+///         joints: 50                       # [N m] number | robot | {all_arms: [..]} | [[arm 1..], ..]
+///       torque_rate_limits: none           # optional, same form as torque_limits [N m/s]
+///     simulation:
+///       duration: 40                       # [s]
+///       plant: full                        # or control_model
+///       integrator: rk4                    # or dormand_prince
+///       step: 0.005                        # [s] RK4 step; default: the period
+///       tolerances: {relative: 1e-10, absolute: 1e-12}   # dormand_prince
+///       output_interval: 0.01              # [s] history sampling
+///     analysis:
+///       settling_band: 1e-3                # [rad]
+///       precision: 1e-9                    # [rad]
+///       sign_change_deadband: 1e-6         # [N m]
+///
+/// A gain matrix (K, Lambda) is one of: a number (times identity);
+/// `{diagonal: [3 + nj values]}`; `{base: number | [3], joints: number |
+/// [[arm 1 ...], ...] | {all_arms: [per joint]}}` (a diagonal);
+/// `{matrix: [[...], ...]}` (full, symmetric positive definite).
+#include <string>
+
+#include "control/simulation.hpp"
+#include "core/model.hpp"
+#include "core/yaml_field.hpp"
+
+namespace srw {
+
+struct LoadedScenario {
+  Model model;
+  Scenario scenario;
+};
+
+/// Loads and validates a scenario file and the robot file it names. Throws
+/// srw::InputError naming the file and the field of the problem.
+LoadedScenario loadScenarioFile(const std::string& file_name);
+
+/// Reads a gain matrix (forms in the file comment) for the robot.
+MatX readGainMatrix(const Model& model, const YamlField& field);
+
+/// Reads `K` and optional `Lambda` from a map (a scenario's controller.gains
+/// or a gains file's root).
+TrackingGains readGains(const Model& model, const YamlField& map);
+
+/// Loads a gains file (`format: srw-gains/1`, keys K and Lambda).
+TrackingGains loadGainsFile(const Model& model, const std::string& file_name);
+
+/// The text of a gains file (diagonal gains written as `diagonal`, others
+/// as `matrix`), with the coordinate names in a comment.
+std::string formatGainsYaml(const Model& model, const TrackingGains& gains);
+
+}  // namespace srw

@@ -1,0 +1,209 @@
+#pragma once
+/// @file
+/// The closed-loop executor's engine: the tracking law (tracking_law.hpp) on
+/// a plant, with the time history kept in memory and the summary figures
+/// computed on the fly. No files: srexec writes them, the gain tuner calls
+/// this hundreds of times.
+///
+/// Loop. The controller runs at control instants t_k = k * period: it reads
+/// Theta, Theta_dot from the plant's state, recomputes the control mass
+/// matrix Mc when the model update interval has elapsed (frozen in between),
+/// evaluates the law, maps Tc to actuator torques (T_B = E^-T Tc_att, joint
+/// torques), saturates and rate-limits them, and holds the result over
+/// [t_k, t_k+1) (zero-order hold) while the integrator advances the plant.
+/// With period 0 the law is evaluated continuously, inside every right-hand-
+/// side evaluation (for checks against the continuous-time theory).
+///
+/// Plants.
+/// - FullNonlinear: the Kane model (core/dynamics.hpp, forwardDynamics), base
+///   free in translation and rotation, Q = [F_I = 0, T_B, tau]. The state is
+///   augmented by J = integral of R_IB T_B dt (the external angular impulse)
+///   so that the angular momentum balance L(t) - L(0) - J(t) = 0 can be
+///   checked; linear momentum must stay constant (no force on the base).
+/// - ControlModel: Mc Theta_dd = Tc in the control coordinates, with the very
+///   Mc the controller froze: the plant on which the Lyapunov proof holds
+///   exactly (V non-increasing, closed-form error dynamics).
+///
+/// Integrators: classical RK4 with a fixed step (the control period must be
+/// a multiple of it), or Dormand-Prince 5(4) with error control, restarted at
+/// every control instant (the held torque jumps there).
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "control/control_model.hpp"
+#include "control/reference.hpp"
+#include "control/tracking_law.hpp"
+#include "core/integrators.hpp"
+#include "core/model.hpp"
+#include "core/state_file.hpp"
+
+namespace srw {
+
+inline constexpr double kNotANumber = std::numeric_limits<double>::quiet_NaN();
+
+enum class PlantKind { FullNonlinear, ControlModel };
+enum class IntegratorKind { RungeKutta4, DormandPrince };
+
+struct ControllerSettings {
+  TrackingGains gains;
+  ControlModelKind model_kind = ControlModelKind::Paper;
+  double period = 0.005;                 ///< [s]; 0: law evaluated continuously
+  double model_update_interval = 0.005;  ///< [s]; Mc frozen over it; a multiple of the period
+  ActuatorLimits limits;                 ///< on [T_B; tau]
+  /// false: the base attitude is not controlled (a free-floating base, no
+  /// base torque). The law then acts on the joints only, with the joints'
+  /// effective inertia under a torque-free base, the Schur complement
+  /// Mc_jj - Mc_ja Mc_aa^-1 Mc_aj (exact for the control model: with T_B = 0
+  /// the attitude rows give Theta_dd_att = -Mc_aa^-1 Mc_aj Theta_dd_j); with
+  /// ControlModelKind::ZeroLinearMomentum this is the generalised inertia
+  /// matrix of a free-floating robot. Attitude errors are still reported.
+  bool attitude_control = true;
+};
+
+struct SimulationSettings {
+  double duration = 40.0;  ///< [s]; a multiple of the control period
+  PlantKind plant = PlantKind::FullNonlinear;
+  IntegratorKind integrator = IntegratorKind::RungeKutta4;
+  double step = 0.005;  ///< RK4 step [s]; divides the control period; with period 0 the bookkeeping interval
+  AdaptiveOptions adaptive;        ///< Dormand-Prince (tolerances, step bounds)
+  double output_interval = 0.01;   ///< history sampling [s]; rounded to a multiple of the control period
+};
+
+struct AnalysisSettings {
+  double settling_band = 1e-3;  ///< [rad]: settled once |e_i| stays within it
+  double precision = 1e-9;      ///< [rad]: converged when every final |e_i| is below it
+  /// [N m]: a sign change of an applied torque is counted when it goes from
+  /// above +deadband to below -deadband or back (round-off around zero at
+  /// convergence is not chatter). The summary also gives the raw count.
+  double sign_change_deadband = 1e-6;
+};
+
+/// One closed-loop run, fully specified (scenario.hpp loads it from a file).
+struct Scenario {
+  std::string name;
+  std::string source;      ///< scenario file, for messages ("" when built in code)
+  std::string robot_file;  ///< resolved path
+  RobotState initial_state;
+  Reference reference;
+  ControllerSettings controller;
+  SimulationSettings simulation;
+  AnalysisSettings analysis;
+};
+
+/// A scenario setting that is invalid; `field()` is its key path in the
+/// scenario file (e.g. `controller.period`), so the loader can name it.
+class ScenarioError : public std::invalid_argument {
+ public:
+  ScenarioError(std::string field, const std::string& problem)
+      : std::invalid_argument(field + ": " + problem), field_(std::move(field)), problem_(problem) {}
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string field_, problem_;
+};
+
+/// Checks a scenario against its model (sizes, positive period/duration,
+/// multiples, gains, limits); throws ScenarioError naming the setting.
+void validateScenario(const Model& model, const Scenario& scenario);
+
+/// Options of one call that do not change the physics.
+struct RunOptions {
+  bool record_history = true;
+  /// Called at every control instant with the simulated time; keep it cheap.
+  std::function<void(double time)> progress;
+};
+
+/// One recorded instant (a control instant, every output interval).
+struct HistorySample {
+  double time = 0.0;
+  VecX theta, theta_dot;     ///< control coordinates and rates
+  VecX reference;            ///< Theta_d
+  VecX error;                ///< e = Theta_d - Theta
+  VecX commanded, applied;   ///< actuator torques [T_B; tau] before and after the limits
+  double V = 0.0;            ///< 1/2 s^T K s
+  Vec3 linear_momentum = Vec3::Constant(kNotANumber);   ///< [kg m/s], I (full plant only)
+  Vec3 angular_momentum = Vec3::Constant(kNotANumber);  ///< about the system centre of mass, I
+  Vec3 angular_impulse = Vec3::Constant(kNotANumber);   ///< integral of R_IB T_B dt, I
+  Vec3 base_position = Vec3::Constant(kNotANumber);     ///< p_IB [m]
+  double kinetic_energy = 0.0;                  ///< [J]
+};
+
+struct CoordinateSummary {
+  std::string name;
+  double initial_error = 0.0;  ///< [rad]
+  double final_error = 0.0;    ///< |e| at the end [rad]
+  double peak_error = 0.0;     ///< max |e| [rad]
+  double settling_time = kNotANumber;  ///< first instant after which |e| stays within the band [s]; NaN: never
+};
+
+struct ActuatorSummary {
+  std::string name;
+  double limit = 0.0;             ///< [N m] (infinity: none)
+  double peak_commanded = 0.0;    ///< [N m]
+  double peak_applied = 0.0;      ///< [N m]
+  double saturated_fraction = 0.0;  ///< of the control intervals
+  int sign_changes = 0;           ///< with the dead band
+  int sign_changes_raw = 0;       ///< every strict sign change
+};
+
+struct SimulationResult {
+  enum class Status { Completed, AttitudeSingular, IntegratorFailed, Diverged };
+  Status status = Status::Completed;
+  std::string message;
+  double end_time = 0.0;  ///< [s]
+
+  std::vector<HistorySample> history;
+  std::vector<CoordinateSummary> coordinates;  ///< Theta order
+  std::vector<ActuatorSummary> actuators;      ///< [T_B x, y, z; joints]
+
+  // Over the controlled coordinates (a free base's attitude is reported only).
+  bool converged = false;       ///< completed and every final |e| < precision
+  double max_final_error = 0.0; ///< [rad]
+  double max_final_attitude_error = 0.0;
+  double max_final_joint_error = 0.0;
+  double settling_time = kNotANumber;   ///< max over coordinates [s]; NaN if one never settles
+  double precision_time = kNotANumber;  ///< from when on every |e_i| <= precision [s]; NaN: not by the end
+  bool limits_respected = true; ///< every applied |T| <= its limit
+  int sign_changes = 0;         ///< total over actuators, dead band applied
+  double saturated_fraction = 0.0;  ///< of the control intervals with any actuator saturated
+  /// Integral of sum_i |e_i| dt and of t sum_i |e_i| dt over the controlled
+  /// coordinates (trapezoidal at the control instants; smooth tuning surrogates).
+  double error_integral = 0.0, time_weighted_error_integral = 0.0;
+
+  // Lyapunov function on this plant, between consecutive control instants.
+  double V_initial = 0.0, V_final = 0.0;
+  double V_max_increase = 0.0;           ///< largest V_k+1 - V_k
+  double V_max_relative_increase = 0.0;  ///< largest (V_k+1 - V_k) / V_k
+  int V_increasing_steps = 0;            ///< intervals where V grew
+  int V_increasing_unsaturated_steps = 0;///< ... with no actuator saturated
+  int V_steps = 0;
+
+  // Conservation (full plant).
+  double linear_momentum_drift = kNotANumber;      ///< max |P(t) - P(0)| [kg m/s]
+  double angular_momentum_drift = kNotANumber;     ///< max |L(t) - L(0) - J(t)| [kg m^2/s]
+  Vec3 linear_momentum_initial = Vec3::Constant(kNotANumber), angular_momentum_initial = Vec3::Constant(kNotANumber);
+  Vec3 angular_momentum_final = Vec3::Constant(kNotANumber);
+
+  double wall_time = 0.0;          ///< [s]
+  double real_time_factor = 0.0;   ///< simulated / wall
+  long rhs_evaluations = 0;
+  long integrator_steps = 0;
+  long rejected_steps = 0;
+  long control_updates = 0;
+  long model_updates = 0;
+};
+
+const char* statusName(SimulationResult::Status status);
+
+/// Runs the closed loop. Misuse (an invalid scenario) throws
+/// std::invalid_argument; what happens in the run is the result's status.
+SimulationResult simulate(const Model& model, const Scenario& scenario, const RunOptions& options = {});
+
+/// Names of the actuators: base_torque_x/y/z, then each joint's body name.
+std::vector<std::string> actuatorNames(const Model& model);
+
+}  // namespace srw
