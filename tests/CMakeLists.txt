@@ -29,16 +29,18 @@ function(srw_add_test_folder folder)
     set(target ${prefix}_${name})
     add_executable(${target} ${source})
     target_link_libraries(${target} PRIVATE srw_test_support srw_warnings ${libraries})
+    # Command-line tests run the apps: build every app before any test.
+    foreach(app IN ITEMS srmodel srclear srexec srtune srplan)
+      if(TARGET ${app})
+        add_dependencies(${target} ${app})
+      endif()
+    endforeach()
     gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_MODE PRE_TEST
                          DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endforeach()
 endfunction()
 
 srw_add_test_folder(core srw_core)
-# The command-line tests run the apps: build them first.
-if(TARGET core_test_srmodel_cli)
-  add_dependencies(core_test_srmodel_cli srmodel)
-endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/collision/CMakeLists.txt)
   add_subdirectory(collision)
 endif()

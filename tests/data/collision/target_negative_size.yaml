@@ -1,0 +1,4 @@
+# Defect: a negative box edge.
+format: srw-target/1
+pose: {position: [3.4, 0, 0]}
+box: {size: [1, -1, 1]}

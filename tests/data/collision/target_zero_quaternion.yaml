@@ -1,0 +1,4 @@
+# Defect: zero attitude quaternion.
+format: srw-target/1
+pose: {position: [3.4, 0, 0], attitude_quaternion: [0, 0, 0, 0]}
+box: {size: [1, 1, 1]}
