@@ -47,23 +47,26 @@ inline void add(SpatialInertia& into, const SpatialInertia& from) {
 // u_dot == nullptr the accelerations are zero (the Q_N evaluation).
 void newtonEuler(const Model& model, Data& data, const ConstVectorRef& u, const ConstVectorRef* u_dot, VecX& out) {
   const std::size_t n = model.bodies.size();
-  const auto S_base = data.S.leftCols<6>();
-  data.V[0].noalias() = S_base * u.head<6>();
+  const Mat3& R_IB = data.R_IL[0];  // S_base = diag(1, R_IB)
+  data.V[0].head<3>() = u.head<3>();
+  data.V[0].tail<3>().noalias() = R_IB * u.segment<3>(3);
   // The base centre of mass moves through the fixed point O: the spatial
   // acceleration gains -w x v_B (see the file comment of dynamics.hpp).
   data.A[0].head<3>() = data.V[0].head<3>().cross(data.V[0].tail<3>());
   data.A[0].tail<3>().setZero();
-  if (u_dot) data.A[0].noalias() += S_base * u_dot->head<6>();
+  if (u_dot) {
+    data.A[0].head<3>() += u_dot->head<3>();
+    data.A[0].tail<3>().noalias() += R_IB * u_dot->segment<3>(3);
+  }
 
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
       const Body& body = model.bodies[k];
       const int column = 6 + body.joint;
-      const auto s = data.S.col(column);
-      const double rate = u[column];
-      data.V[k] = data.V[body.parent] + s * rate;
-      data.A[k] = data.A[body.parent] + crossMotion(data.V[k], s * rate);
-      if (u_dot) data.A[k] += s * (*u_dot)[column];
+      const Vec6 s_rate = data.S.col(column) * u[column];
+      data.V[k] = data.V[body.parent] + s_rate;
+      data.A[k] = data.A[body.parent] + crossMotion(data.V[k], s_rate);
+      if (u_dot) data.A[k] += data.S.col(column) * (*u_dot)[column];
     }
     data.f[k] = apply(data.inertia[k], data.A[k]) +
                 crossForce(data.V[k], apply(data.inertia[k], data.V[k]));
@@ -73,7 +76,8 @@ void newtonEuler(const Model& model, Data& data, const ConstVectorRef& u, const 
     out[6 + body.joint] = data.S.col(6 + body.joint).dot(data.f[k]);
     data.f[body.parent] += data.f[k];
   }
-  out.head<6>().noalias() = S_base.transpose() * data.f[0];
+  out.head<3>() = data.f[0].head<3>();
+  out.segment<3>(3).noalias() = R_IB.transpose() * data.f[0].tail<3>();
 }
 
 void massMatrixFromKinematics(const Model& model, Data& data) {
@@ -81,8 +85,9 @@ void massMatrixFromKinematics(const Model& model, Data& data) {
   for (std::size_t k = 0; k < n; ++k) data.composite[k] = data.inertia[k];
   for (std::size_t k = n - 1; k > 0; --k) add(data.composite[model.bodies[k].parent], data.composite[k]);
 
-  // Only the structurally non-zero entries are written; the arm-arm blocks
-  // stay at the zeros Data's constructor put there.
+  // The base speeds' subspace is S_base = diag(1, R_IB): S_base^T F is
+  // [F_linear; R_IB^T F_angular], not a dense 6 x 6 product.
+  const Mat3& R_IB = data.R_IL[0];
   MatX& M = data.M;
   for (std::size_t k = 1; k < n; ++k) {
     const int i = 6 + model.bodies[k].joint;
@@ -92,15 +97,22 @@ void massMatrixFromKinematics(const Model& model, Data& data) {
       const int j = 6 + model.bodies[a].joint;
       M(i, j) = M(j, i) = data.S.col(j).dot(F);
     }
-    M.block<6, 1>(0, i).noalias() = data.S.leftCols<6>().transpose() * F;
+    M.block<3, 1>(0, i) = F.head<3>();
+    M.block<3, 1>(3, i).noalias() = R_IB.transpose() * F.tail<3>();
     M.block<1, 6>(i, 0) = M.block<6, 1>(0, i).transpose();
   }
-  for (int c = 0; c < 6; ++c) {
-    const Vec6 F = apply(data.composite[0], data.S.col(c));
-    M.block<6, 1>(0, c).noalias() = data.S.leftCols<6>().transpose() * F;
-  }
-  // Exact symmetry of the base block (round-off would otherwise differ).
-  M.topLeftCorner<6, 6>() = (0.5 * (M.topLeftCorner<6, 6>() + M.topLeftCorner<6, 6>().transpose())).eval();
+  // Base block of the whole robot's composite inertia (m, h, I_O):
+  //   [[m 1, -[h]x R_IB], [R_IB^T [h]x, R_IB^T I_O R_IB]].
+  const SpatialInertia& total = data.composite[0];
+  Mat3 h_cross;
+  h_cross << 0, -total.h.z(), total.h.y(), total.h.z(), 0, -total.h.x(), -total.h.y(), total.h.x(), 0;
+  const Mat3 coupling = -h_cross * R_IB;
+  Mat3 rotational;
+  rotational.noalias() = R_IB.transpose() * (total.I_O * R_IB);
+  M.topLeftCorner<3, 3>() = total.mass * Mat3::Identity();
+  M.block<3, 3>(0, 3) = coupling;
+  M.block<3, 3>(3, 0) = coupling.transpose();
+  M.block<3, 3>(3, 3) = 0.5 * (rotational + rotational.transpose());
 }
 
 }  // namespace
@@ -129,65 +141,71 @@ const VecX& inverseDynamics(const Model& model, Data& data, const ConstVectorRef
 // (the ancestors of k). Raw column pointers keep the short loops free of
 // Eigen's dynamic-segment overhead, which dominated at these lengths.
 void factorMassMatrix(const Model& model, Data& data) {
+  // Square-root-free (U D U^T): no square roots, and 1 / D is kept so that
+  // the solves multiply instead of divide.
   const int n = model.nv;
-  data.U = data.M;  // a plain copy beats copying only the non-zeros
+  data.U = data.M;
   double* U = data.U.data();
+  double* D_inverse = data.D_inverse.data();
   for (int k = n - 1; k >= 6; --k) {  // the arms' joints, last first
     double* __restrict Uk = U + k * n;
     if (!(Uk[k] > 0.0)) throw std::runtime_error("factorMassMatrix: mass matrix not positive definite");
-    const double pivot = std::sqrt(Uk[k]);
-    Uk[k] = pivot;
-    const double inverse = 1.0 / pivot;
+    const double inverse = 1.0 / Uk[k];
+    D_inverse[k] = inverse;
     const int chain = model.dof_chain_start[k];
-    for (int r = chain; r < k; ++r) Uk[r] *= inverse;
-    Eigen::Map<Vec6>(Uk) *= inverse;
     for (int i = chain; i < k; ++i) {  // ancestors within the arm
       double* __restrict Ui = U + i * n;
-      const double factor = Uk[i];
+      const double factor = Uk[i] * inverse;
       for (int r = chain; r <= i; ++r) Ui[r] -= factor * Uk[r];
       Eigen::Map<Vec6>(Ui) -= factor * Eigen::Map<const Vec6>(Uk);
     }
+    // Every joint's update of the base block is the rank-one term
+    // -U_bk U_bk^T / D_k; nothing reads the base block before all joints are
+    // done, so the updates are summed in one pass below.
+    for (int r = chain; r < k; ++r) Uk[r] *= inverse;
   }
-  // Every joint's update of the base block is the rank-one term -U_bk U_bk^T;
-  // nothing reads the base block before all joints are done, so the updates
-  // are summed in one product.
   Eigen::Matrix<double, 6, 6> update = Eigen::Matrix<double, 6, 6>::Zero();
   for (int k = 6; k < n; ++k) {
-    const Eigen::Map<const Vec6> U_bk(U + k * n);
-    update.noalias() += U_bk * U_bk.transpose();
+    Eigen::Map<Vec6> U_bk(U + k * n);
+    update.noalias() += (U_bk * D_inverse[k]) * U_bk.transpose();
+    U_bk *= D_inverse[k];
   }
   data.U.topLeftCorner<6, 6>() -= update;
   for (int k = 5; k >= 0; --k) {  // the base block: dense
     double* __restrict Uk = U + k * n;
     if (!(Uk[k] > 0.0)) throw std::runtime_error("factorMassMatrix: mass matrix not positive definite");
-    const double pivot = std::sqrt(Uk[k]);
-    Uk[k] = pivot;
-    for (int r = 0; r < k; ++r) Uk[r] /= pivot;
+    const double inverse = 1.0 / Uk[k];
+    D_inverse[k] = inverse;
     for (int i = 0; i < k; ++i) {
       double* __restrict Ui = U + i * n;
-      for (int r = 0; r <= i; ++r) Ui[r] -= Uk[i] * Uk[r];
+      const double factor = Uk[i] * inverse;
+      for (int r = 0; r <= i; ++r) Ui[r] -= factor * Uk[r];
     }
+    for (int r = 0; r < k; ++r) Uk[r] *= inverse;
   }
 }
 
 void solveMassMatrix(const Model& model, const Data& data, Eigen::Ref<VecX> b) {
   const int n = model.nv;
   const double* U = data.U.data();
+  const double* D_inverse = data.D_inverse.data();
   double* x = b.data();
-  for (int k = n - 1; k >= 0; --k) {  // U y = b, from the last index up
+  for (int k = n - 1; k >= 6; --k) {  // U y = b (unit diagonal), from the last index up
     const double* Uk = U + k * n;
-    x[k] /= Uk[k];
-    const int chain = k >= 6 ? model.dof_chain_start[k] : k;
-    for (int r = chain; r < k; ++r) x[r] -= x[k] * Uk[r];
-    for (int r = 0; r < std::min(k, 6); ++r) x[r] -= x[k] * Uk[r];
+    const double xk = x[k];
+    for (int r = model.dof_chain_start[k]; r < k; ++r) x[r] -= xk * Uk[r];
+    Eigen::Map<Vec6>(x) -= xk * Eigen::Map<const Vec6>(Uk);
   }
-  for (int k = 0; k < n; ++k) {  // U^T x = y, from the first index down
+  for (int k = 5; k >= 0; --k)
+    for (int r = 0; r < k; ++r) x[r] -= x[k] * U[k * n + r];
+  for (int k = 0; k < n; ++k) x[k] *= D_inverse[k];
+  for (int k = 0; k < 6; ++k)  // U^T x = z, from the first index down
+    for (int r = 0; r < k; ++r) x[k] -= U[k * n + r] * x[r];
+  for (int k = 6; k < n; ++k) {
     const double* Uk = U + k * n;
-    const int chain = k >= 6 ? model.dof_chain_start[k] : k;
-    double sum = 0.0;
-    for (int r = chain; r < k; ++r) sum += Uk[r] * x[r];
-    for (int r = 0; r < std::min(k, 6); ++r) sum += Uk[r] * x[r];
-    x[k] = (x[k] - sum) / Uk[k];
+    double sum = Eigen::Map<const Vec6>(Uk).dot(Eigen::Map<const Vec6>(x));
+    for (int r = model.dof_chain_start[k]; r < k; ++r) sum += Uk[r] * x[r];
+    x[k] -= sum;
   }
 }
 

@@ -41,12 +41,13 @@ const VecX& inverseDynamics(const Model& model, Data& data, const ConstVectorRef
 const VecX& forwardDynamics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u,
                             const ConstVectorRef& Q);
 
-/// Factors data.M into data.U with M = U U^T, U upper triangular: the
-/// Cholesky factorisation taken from the last index up (Featherstone's L^T L
-/// with L = U^T), which keeps the tree's sparsity: U(i, k) != 0 only when i
-/// is k or an ancestor of k, so the arm-arm blocks stay zero and the cost is
-/// O(n d^2) for depth d instead of O(n^3). Throws std::runtime_error if M is
-/// not positive definite.
+/// Factors data.M = U D U^T (U unit upper triangular, D diagonal) into
+/// data.U and data.D_inverse: the square-root-free Cholesky factorisation
+/// taken from the last index up (Featherstone's L^T D L with L = U^T), which
+/// keeps the tree's sparsity: U(i, k) != 0 only when i is an ancestor of k,
+/// so the arm-arm blocks stay zero and the cost is O(n d^2) for depth d
+/// instead of O(n^3). Throws std::runtime_error if M is not positive
+/// definite.
 void factorMassMatrix(const Model& model, Data& data);
 
 /// Solves M x = b with the factor from factorMassMatrix; b is overwritten.

@@ -1,5 +1,6 @@
 #include "core/kinematics.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace srw {
@@ -25,25 +26,52 @@ void forwardKinematics(const Model& model, Data& data, const ConstVectorRef& q) 
   const std::size_t n = model.bodies.size();
   for (std::size_t k = 0; k < n; ++k) {
     const Body& body = model.bodies[k];
+    Mat3& R_IL = data.R_IL[k];
     if (k > 0) {
       const int parent = body.parent;
       const double angle = q[7 + body.joint];
       const Mat3 R_IJ = body.R_PJ_is_identity ? data.R_IL[parent] : Mat3(data.R_IL[parent] * body.R_PJ);
-      data.R_IL[k] = R_IJ * Eigen::AngleAxisd(angle, body.axis_L).toRotationMatrix();
+      const double c = std::cos(angle), s = std::sin(angle);
+      if (body.axis_coordinate >= 0) {
+        // Rotation about a coordinate axis e_a turns only the other two
+        // columns: e_i -> c e_i + s e_j, e_j -> -s e_i + c e_j, (a, i, j) cyclic.
+        const int a = body.axis_coordinate, i = (a + 1) % 3, j = (a + 2) % 3;
+        const double signed_s = body.axis_sign * s;
+        R_IL.col(i) = c * R_IJ.col(i) + signed_s * R_IJ.col(j);
+        R_IL.col(j) = c * R_IJ.col(j) - signed_s * R_IJ.col(i);
+        R_IL.col(a) = R_IJ.col(a);
+        data.axis_I[k] = body.axis_sign * R_IJ.col(a);
+      } else {
+        // Rodrigues: Rot(a, q) = c 1 + s [a]x + (1 - c) a a^T.
+        const Vec3& axis = body.axis_L;
+        Mat3 cross;
+        cross << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
+        const Mat3 rotation = c * Mat3::Identity() + s * cross + (1.0 - c) * axis * axis.transpose();
+        R_IL.noalias() = R_IJ * rotation;
+        data.axis_I[k].noalias() = R_IJ * axis;
+      }
       data.p_IL[k] = data.p_IL[parent] + data.R_IL[parent] * body.p_PJ;
-      data.axis_I[k] = R_IJ * body.axis_L;
-      data.p_ICm[k] = data.p_IL[k] + data.R_IL[k] * body.p_LCm;
+      data.p_ICm[k] = data.p_IL[k] + R_IL * body.p_LCm;
       const int column = 6 + body.joint;
       data.S.col(column).head<3>() = (data.p_IL[k] - p_IO).cross(data.axis_I[k]);
       data.S.col(column).tail<3>() = data.axis_I[k];
     }
-    // Spatial inertia about O: h = m c, I_O = R I_cm R^T + m (|c|^2 1 - c c^T).
+    // Spatial inertia about O: h = m c, I_O = R I_cm R^T + m (|c|^2 1 - c c^T);
+    // only the six distinct entries of the symmetric products are formed.
     const Vec3 c = data.p_ICm[k] - p_IO;
     Data::SpatialInertia& inertia = data.inertia[k];
     inertia.mass = body.mass;
     inertia.h = body.mass * c;
-    inertia.I_O.noalias() = data.R_IL[k] * body.I_Cm_L * data.R_IL[k].transpose();
-    inertia.I_O += body.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+    Mat3 RI;
+    RI.noalias() = R_IL * body.I_Cm_L;
+    const double m = body.mass, cc = c.squaredNorm();
+    Mat3& I = inertia.I_O;
+    for (int col = 0; col < 3; ++col)
+      for (int row = col; row < 3; ++row)
+        I(row, col) = RI.row(row).dot(R_IL.row(col)) + m * ((row == col ? cc : 0.0) - c[row] * c[col]);
+    I(0, 1) = I(1, 0);
+    I(0, 2) = I(2, 0);
+    I(1, 2) = I(2, 1);
   }
 }
 

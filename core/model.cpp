@@ -1,5 +1,7 @@
 #include "core/model.hpp"
 
+#include <cmath>
+
 #include <stdexcept>
 
 namespace srw {
@@ -14,6 +16,12 @@ void Model::finalize() {
     Body& body = bodies[k];
     total_mass += body.mass;
     body.R_PJ_is_identity = body.R_PJ.isIdentity(0.0);
+    body.axis_coordinate = -1;
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(body.axis_L[c]) == 1.0 && body.axis_L[(c + 1) % 3] == 0.0 && body.axis_L[(c + 2) % 3] == 0.0) {
+        body.axis_coordinate = c;
+        body.axis_sign = body.axis_L[c];
+      }
     if (k == 0) continue;
     if (body.parent < 0 || body.parent >= static_cast<int>(k))
       throw std::invalid_argument("Model::finalize: body '" + body.name +
@@ -68,6 +76,7 @@ Data::Data(const Model& model)
       Q_N(VecX::Zero(model.nv)),
       tau(VecX::Zero(model.nv)),
       U(MatX::Zero(model.nv, model.nv)),
+      D_inverse(VecX::Zero(model.nv)),
       u_dot(VecX::Zero(model.nv)) {}
 
 }  // namespace srw

@@ -80,6 +80,8 @@ struct Body {
   Vec3 p_PJ = Vec3::Zero();        ///< joint position in the parent frame [m]
   Mat3 R_PJ = Mat3::Identity();    ///< body axes relative to parent at q = 0
   bool R_PJ_is_identity = true;    ///< derived by Model::finalize (skips a product)
+  int axis_coordinate = -1;        ///< 0/1/2 when axis_L = +-e_x/y/z exactly, else -1 (finalize)
+  double axis_sign = 1.0;          ///< sign of that coordinate axis
   Vec3 axis_L = Vec3::UnitZ();     ///< unit joint axis (same in L and in J)
   JointLimits limits;
 
@@ -167,9 +169,12 @@ struct Data {
   MatX M;        ///< mass matrix, nv x nv (massMatrix)
   VecX Q_N;      ///< nonlinear (Coriolis, centripetal) term (nonlinearEffects)
   VecX tau;      ///< output of inverseDynamics
-  /// Factor of M with M = U U^T, U upper triangular with the tree's
-  /// sparsity (no fill-in: Featherstone's L^T L with L = U^T).
+  /// Factor of M = U D U^T (factorMassMatrix): U unit upper triangular
+  /// with the tree's sparsity (its unit diagonal is implied; the stored
+  /// diagonal holds D), D also kept as 1 / D. Entries below the diagonal
+  /// are scratch.
   MatX U;
+  VecX D_inverse;
   VecX u_dot;    ///< output of forwardDynamics
 };
 

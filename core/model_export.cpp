@@ -1,5 +1,7 @@
 #include "core/model_export.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <set>
 #include <sstream>
 #include <vector>
@@ -92,8 +94,16 @@ void mjcfGeoms(std::ostringstream& out, const Body& body, const std::string& ind
   }
 }
 
-std::string fullInertia(const Mat3& I) {
-  return numbers({I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)});
+// MJCF inertial attributes: principal frame (quat) and moments (diaginertia)
+// from an exact eigen-decomposition. MuJoCo 2.2.2 diagonalises a
+// `fullinertia` itself only to about 1e-6 relative.
+std::string principalInertia(const Mat3& I) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(I);
+  Mat3 R_BodyPrincipal = eigen.eigenvectors();
+  if (R_BodyPrincipal.determinant() < 0) R_BodyPrincipal.col(2) *= -1.0;
+  const Eigen::Vector4d q = quaternionFromRotation(R_BodyPrincipal);
+  const Vec3 moments = eigen.eigenvalues();
+  return "quat=\"" + numbers({q[0], q[1], q[2], q[3]}) + "\" diaginertia=\"" + vec(moments) + "\"";
 }
 
 void mjcfBody(std::ostringstream& out, const Model& model, const ExportNames& names, int k, int depth) {
@@ -109,7 +119,7 @@ void mjcfBody(std::ostringstream& out, const Model& model, const ExportNames& na
     out << inner << "<joint name=\"" << names.body[k] << "\" type=\"hinge\" axis=\"" << vec(body.axis_L)
         << "\"/>\n";
   out << inner << "<inertial pos=\"" << vec(body.p_LCm) << "\" mass=\"" << numbers({body.mass})
-      << "\" fullinertia=\"" << fullInertia(body.I_Cm_L) << "\"/>\n";
+      << "\" " << principalInertia(body.I_Cm_L) << "/>\n";
   mjcfGeoms(out, body, inner);
   for (std::size_t a = 0; a < model.arms.size(); ++a)
     if (model.arms[a].bodies.back() == k)

@@ -460,11 +460,16 @@ void checkMjcf(const Model& model) {
     const Element& inertial = mjcf[mjcf.onlyChild(k, "inertial")];
     expectRoundTrip(inertial.number("mass"), body.mass, "mass");
     expectRoundTrip(inertial.vec3("pos"), body.p_LCm, "centre of mass");
-    const std::vector<double> full = inertial.numbers("fullinertia");  // Ixx Iyy Izz Ixy Ixz Iyz
-    ASSERT_EQ(full.size(), 6u);
-    const Mat3& I = body.I_Cm_L;
-    const double expected[6] = {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)};
-    for (int i = 0; i < 6; ++i) EXPECT_LE(std::abs(full[i] - expected[i]), 1e-15 * I.cwiseAbs().maxCoeff()) << i;
+    // Principal frame and moments: R diag(moments) R^T gives the inertia back.
+    const std::vector<double> principal_quat = inertial.numbers("quat");
+    const std::vector<double> moments = inertial.numbers("diaginertia");
+    ASSERT_EQ(principal_quat.size(), 4u);
+    ASSERT_EQ(moments.size(), 3u);
+    const Mat3 R_LP = Eigen::Quaterniond(principal_quat[0], principal_quat[1], principal_quat[2], principal_quat[3])
+                          .normalized()
+                          .toRotationMatrix();
+    const Mat3 I = R_LP * Vec3(moments[0], moments[1], moments[2]).asDiagonal() * R_LP.transpose();
+    EXPECT_LE((I - body.I_Cm_L).cwiseAbs().maxCoeff(), 1e-14 * body.I_Cm_L.cwiseAbs().maxCoeff());
     EXPECT_EQ(mjcf.children(k, "geom").size(), body.collision.size());
   }
 

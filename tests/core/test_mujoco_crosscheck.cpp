@@ -20,17 +20,12 @@
 //   |du_dot_i| <= tol sqrt((M^-1)_ii) sqrt(a^T M a)     (bounds |a_i|),
 // each a Cauchy-Schwarz bound on the entry itself in the metric of M.
 //
-// MuJoCo diagonalises every `fullinertia` at compile time. In MuJoCo 2.2.2 its
-// Jacobi eigen-solver (mju_eig3) stops once a rotation's cosine is within
-// 1e-12 of 1, i.e. it leaves rotations of up to ~1.4e-6 rad un-applied: a
-// body whose inertia is not already diagonal in its own axes (the test robots'
-// links) compiles to an inertia off by up to ~1e-6 relative (4e-7 measured),
-// which no 1e-9 comparison survives. The test therefore checks the compiled
-// inertias against ours to that documented precision (so the exported numbers
-// and their ordering are checked) and then replaces them by an exact
-// eigen-decomposition of the same inertia (Eigen's, round-off 1e-16) before
-// comparing the dynamics to 1e-9. The reference robot's inertias are diagonal
-// in link axes, so for it the replacement changes nothing.
+// Inertias. MuJoCo 2.2.2 diagonalises a `fullinertia` itself only to about
+// 1e-6 relative (its Jacobi solver stops once a rotation's cosine is within
+// 1e-12 of 1), which no 1e-9 comparison would survive; the exporter therefore
+// writes each body's principal frame and moments (`quat`, `diaginertia`) from
+// an exact eigen-decomposition, and the test checks that the compiled inertia
+// reproduces ours to round-off.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -104,25 +99,6 @@ class MujocoRobot {
     const Vec3 principal(model_->body_inertia[3 * id], model_->body_inertia[3 * id + 1],
                          model_->body_inertia[3 * id + 2]);
     return R_LP * principal.asDiagonal() * R_LP.transpose();
-  }
-
-  /// Replaces MuJoCo's compiled principal inertias by an exact
-  /// eigen-decomposition of ours (see the file comment).
-  void useExactPrincipalInertias(const Model& model) {
-    for (std::size_t k = 0; k < model.bodies.size(); ++k) {
-      const int id = static_cast<int>(k) + 1;
-      const Eigen::SelfAdjointEigenSolver<Mat3> eigen(model.bodies[k].I_Cm_L);
-      Mat3 R_LP = eigen.eigenvectors();
-      if (R_LP.determinant() < 0) R_LP.col(2) *= -1.0;  // a rotation, not a reflection
-      const Eigen::Quaterniond q(R_LP);
-      mjtNum* iquat = model_->body_iquat + 4 * id;
-      iquat[0] = q.w();
-      iquat[1] = q.x();
-      iquat[2] = q.y();
-      iquat[3] = q.z();
-      for (int i = 0; i < 3; ++i) model_->body_inertia[3 * id + i] = eigen.eigenvalues()[i];
-    }
-    mj_setConst(model_, data_);  // refresh the constants derived from the inertias
   }
 
   const mjModel* m() const { return model_; }
@@ -225,14 +201,12 @@ class MujocoCrossCheck : public ::testing::TestWithParam<RobotCase> {
     mujoco_ = std::make_unique<MujocoRobot>(exportMjcf(*model_));
     for (std::size_t k = 0; k < model_->bodies.size(); ++k)
       compiled_inertia_.push_back(mujoco_->compiledInertia(static_cast<int>(k)));
-    mujoco_->useExactPrincipalInertias(*model_);
   }
 
   const Model& model() const { return *model_; }
   Data& data() const { return *data_; }
   const MujocoRobot& mujoco() const { return *mujoco_; }
-  /// Body inertias as MuJoCo compiled them from the XML, before the exact
-  /// replacement.
+  /// Body inertias as MuJoCo compiled them from the XML.
   const std::vector<Mat3>& compiledInertia() const { return compiled_inertia_; }
 
  private:
@@ -266,9 +240,7 @@ TEST_P(MujocoCrossCheck, SizesOrderingsAndMassesMatch) {
     }
     EXPECT_NEAR(m->body_mass[id], body.mass, 1e-12 * body.mass);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(m->body_ipos[3 * id + i], body.p_LCm[i], 1e-15);
-    // MuJoCo 2.2.2's own diagonalisation is good to ~1e-6 (file comment); a
-    // wrong or permuted exported entry would be off by far more.
-    EXPECT_LE((compiledInertia()[k] - body.I_Cm_L).norm(), 3e-6 * body.I_Cm_L.norm());
+    EXPECT_LE((compiledInertia()[k] - body.I_Cm_L).norm(), 1e-13 * body.I_Cm_L.norm());
   }
   EXPECT_NEAR(mj_getTotalmass(m), model().total_mass, 1e-12 * model().total_mass);
 }
