@@ -13,6 +13,7 @@
 #include "control/control_coordinates.hpp"
 #include "control/scenario.hpp"
 #include "core/input_error.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -54,7 +55,8 @@ TEST(ScenarioFile, GainsFileRoundTrips) {
   const Model& model = loaded.model;
   TrackingGains gains = uniformGains(24, 1.0, 1.0);
   for (int i = 0; i < 24; ++i) gains.K(i, i) = 0.5 + 0.1 * i;
-  const std::string file = ::testing::TempDir() + "/srw_gains_test.yaml";
+  const testing::TemporaryDirectory scratch("srw_gains_test");
+  const std::string file = scratch.file("gains.yaml");
   std::ofstream(file) << formatGainsYaml(model, gains);
   const TrackingGains read = loadGainsFile(model, file);
   EXPECT_EQ(read.K, gains.K);
@@ -105,7 +107,8 @@ struct AppRun {
 };
 
 AppRun srexec(const std::string& arguments) {
-  const std::string log = ::testing::TempDir() + "/srexec_test_log.txt";
+  const testing::TemporaryDirectory scratch("srexec_test_log");
+  const std::string log = scratch.file("log.txt");
   const std::string command = std::string(SRW_APPS_DIR "/srexec ") + arguments + " > " + log + " 2>&1";
   const int status = std::system(command.c_str());
   std::ifstream in(log);
@@ -115,9 +118,8 @@ AppRun srexec(const std::string& arguments) {
 }
 
 TEST(SrexecCli, BadScenariosExitTwoAndLeaveNoOutput) {
-  const std::string parent = ::testing::TempDir() + "/srexec_bad";
-  std::filesystem::remove_all(parent);
-  std::filesystem::create_directories(parent);
+  const testing::TemporaryDirectory scratch("srexec_bad");
+  const std::string parent = scratch.path();
   for (const BadScenario& bad : kBadScenarios) {
     const std::string out = parent + "/" + bad.file;
     const AppRun run = srexec(kData + bad.file + " --output " + out);
@@ -127,12 +129,11 @@ TEST(SrexecCli, BadScenariosExitTwoAndLeaveNoOutput) {
     EXPECT_FALSE(std::filesystem::exists(out)) << bad.file;
   }
   EXPECT_TRUE(std::filesystem::is_empty(parent));  // no staging directories left either
-  std::filesystem::remove_all(parent);
 }
 
 TEST(SrexecCli, WritesHistorySummaryAndPlots) {
-  const std::string out = ::testing::TempDir() + "/srexec_short";
-  std::filesystem::remove_all(out);
+  const testing::TemporaryDirectory scratch("srexec_short");
+  const std::string out = scratch.file("run");
   const AppRun run = srexec(kData + "short_paper.yaml --output " + out + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(run.output.empty()) << run.output;  // --quiet
