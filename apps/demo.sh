@@ -18,7 +18,18 @@ echo "== free drift from the paper's initial posture, arm 1 unfolding, base unco
 "$bin/srmodel" data/robots/he2013.yaml --state data/states/drift_demo.yaml --drift 20 --output "$out/drift"
 
 echo
+echo "== the paper's simulation (section 3): Lyapunov tracking law on the full nonlinear plant"
+"$bin/srexec" data/scenarios/paper.yaml --output "$out/paper"
+
+echo
+echo "== arm-arm clearance of the paper's initial posture, reference target present"
+"$bin/srclear" data/robots/he2013.yaml --state data/states/paper_initial.yaml --target data/targets/reference.yaml
+
+echo
 echo "demo: results in $out/:"
 echo "  he2013.xml, he2013.urdf          the model for MuJoCo and URDF tools"
 echo "  paper_initial_dynamics.json      M, Q_N, momenta, energy and tool poses at the paper's initial state"
 echo "  drift/                           free-drift time history, conservation figures and plots"
+echo "  paper/                           history.csv, summary.json and plots: paper figs 2-5 (attitude.png,"
+echo "                                   arm1_joints_1_3_5.png, base_torque.png, arm1_joint_torques.png),"
+echo "                                   lyapunov.png, error_log.png"

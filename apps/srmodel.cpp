@@ -108,7 +108,7 @@ int drift(const Model& model, const RobotState& state, double duration, const st
   std::ostringstream csv;
   csv.precision(12);
   csv << "time_s,roll_rad,pitch_rad,yaw_rad,p_x_m,p_y_m,p_z_m,kinetic_energy_J,"
-         "P_x,P_y,P_z,L_x,L_y,L_z\n";
+         "P_x,P_y,P_z,L_x,L_y,L_z,energy_change_relative,angular_momentum_change_relative\n";
   Momentum h0 = momentum(model, data, state.q, state.u);
   const double T0 = kineticEnergy(model, data, state.q, state.u);
   double worst_energy = 0.0, worst_linear = 0.0, worst_angular = 0.0;
@@ -123,7 +123,10 @@ int drift(const Model& model, const RobotState& state, double duration, const st
     worst_angular = std::max(worst_angular, (h.angular_about_com - h0.angular_about_com).norm());
     csv << t << ',' << rpy[0] << ',' << rpy[1] << ',' << rpy[2] << ',' << q[0] << ',' << q[1] << ',' << q[2] << ','
         << T << ',' << h.linear[0] << ',' << h.linear[1] << ',' << h.linear[2] << ',' << h.angular_about_com[0]
-        << ',' << h.angular_about_com[1] << ',' << h.angular_about_com[2] << '\n';
+        << ',' << h.angular_about_com[1] << ',' << h.angular_about_com[2] << ','
+        << (T0 > 0 ? (T - T0) / T0 : T - T0) << ','
+        << (h.angular_about_com - h0.angular_about_com).norm() / std::max(h0.angular_about_com.norm(), 1e-300)
+        << '\n';
   };
   record(0.0, y);
   const auto start = std::chrono::steady_clock::now();
@@ -170,9 +173,9 @@ int drift(const Model& model, const RobotState& state, double duration, const st
       "'' using 1:($4*180/pi) every ::1 with lines lw 2 title 'yaw'\n"
       "set output '" + dir + "/drift_conservation.png'\n"
       "set title 'Free drift: conservation (change from t = 0)'\n"
-      "set ylabel 'relative change'\nset format y '%.1e'\nset offsets 0, 0, 1e-15, 1e-15\n"
-      "stats '" + dir + "/drift.csv' using 8 every ::1::1 nooutput name 'T'\n"
-      "plot '" + dir + "/drift.csv' using 1:(($8-T_max)/T_max) every ::1 with lines lw 2 title 'kinetic energy'\n";
+      "set ylabel 'relative change'\nset format y '%.1e'\nset yrange [*<-1e-12:1e-12<*]\n"
+      "plot '" + dir + "/drift.csv' using 1:15 every ::1 with lines lw 2 title 'kinetic energy', "
+      "'' using 1:16 every ::1 with lines lw 2 title '|angular momentum change| / |L(0)|'\n";
   const bool plotted = apps::runGnuplot(script, error);
   out.commit();
   if (!quiet) {
