@@ -19,6 +19,7 @@
 
 #include "core/model_export.hpp"
 #include "core/robot_file.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -215,29 +216,7 @@ arms:
         inertia: {about: com, diagonal: [0.001, 0.003, 0.003]}
 )";
 
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("srw_model_export_") + info->test_suite_name() + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TemporaryDirectory() {
-    std::error_code error;
-    fs::remove_all(path_, error);
-  }
-  std::string write(const std::string& file_name, const std::string& content) const {
-    const std::string file = (path_ / file_name).string();
-    std::ofstream(file) << content;
-    return file;
-  }
-
- private:
-  fs::path path_;
-};
+using testing::TemporaryDirectory;
 
 std::vector<Model> testRobots() {
   TemporaryDirectory directory;

@@ -23,6 +23,7 @@
 #include "core/input_error.hpp"
 #include "core/robot_file.hpp"
 #include "tests/support/random_state.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -68,31 +69,7 @@ arms:
         inertia: {diagonal: [0.005, 0.03, 0.03]}
 )";
 
-// A directory of its own for one test, removed afterwards.
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("srw_robot_file_") + info->test_suite_name() + "_" + info->name();
-    for (char& c : name)
-      if (c == '/') c = '_';
-    path_ = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TemporaryDirectory() {
-    std::error_code error;
-    fs::remove_all(path_, error);
-  }
-  std::string write(const std::string& file_name, const std::string& content) const {
-    const std::string file = (path_ / file_name).string();
-    std::ofstream(file) << content;
-    return file;
-  }
-
- private:
-  fs::path path_;
-};
+using testing::TemporaryDirectory;
 
 // `text` with its only occurrence of `from` replaced (a test whose edit does
 // not apply must fail, not silently test the unedited robot).

@@ -18,6 +18,7 @@
 #include "core/input_error.hpp"
 #include "core/robot_file.hpp"
 #include "core/state_file.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -47,29 +48,7 @@ Mat3 rotationOfConfiguration(const VecX& q) {
 
 double degrees(double value) { return value * kPi / 180.0; }
 
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("srw_state_file_") + info->test_suite_name() + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TemporaryDirectory() {
-    std::error_code error;
-    fs::remove_all(path_, error);
-  }
-  std::string write(const std::string& file_name, const std::string& content) const {
-    const std::string file = (path_ / file_name).string();
-    std::ofstream(file) << content;
-    return file;
-  }
-
- private:
-  fs::path path_;
-};
+using testing::TemporaryDirectory;
 
 InputError expectInputError(const Model& model, const std::string& file) {
   try {

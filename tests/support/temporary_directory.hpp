@@ -5,13 +5,14 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace srw::testing {
 
 class TemporaryDirectory {
  public:
-  explicit TemporaryDirectory(const std::string& stem) {
+  explicit TemporaryDirectory(const std::string& stem = "srw_test") {
     static int count = 0;
     path_ = std::filesystem::temp_directory_path() /
             (stem + "_" + std::to_string(::getpid()) + "_" + std::to_string(++count));
@@ -28,6 +29,11 @@ class TemporaryDirectory {
   std::string path() const { return path_.string(); }
   /// `path()/name`
   std::string file(const std::string& name) const { return (path_ / name).string(); }
+  /// Writes `content` to `path()/name` and returns that path.
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(file(name)) << content;
+    return file(name);
+  }
 
  private:
   std::filesystem::path path_;
