@@ -396,23 +396,34 @@ SimulationResult simulate(const Model& model, const Scenario& scenario, const Ru
       if (options.progress) options.progress(t);
       if (k == steps) break;
 
-      // Advance the plant to the next instant, the torque held.
-      loop.previous_applied_ = loop.applied_;
-      if (rk4) {
-        for (long s = 0; s < substeps; ++s) runge_kutta.step(f, t + s * h, y, h, project);
-        result.integrator_steps += substeps;
-      } else {
-        DormandPrince dormand_prince(adaptive);
-        const AdaptiveResult r = dormand_prince.integrate(f, t, t + interval, y, project);
-        result.integrator_steps += r.accepted_steps;
-        result.rejected_steps += r.rejected_steps;
-        if (r.status != AdaptiveResult::Status::Success) {
-          result.status = SimulationResult::Status::IntegratorFailed;
-          result.message = "Dormand-Prince failed at t = " + std::to_string(t) + " s (" +
-                           (r.status == AdaptiveResult::Status::StepTooSmall ? "step too small" : "too many steps") + ")";
-          break;
+      // Advance the plant to the next instant, the torque held. A state that
+      // blows up inside a step reaches core as a NaN quaternion or an
+      // indefinite mass matrix, which throw: that is divergence, a status.
+      try {
+        loop.previous_applied_ = loop.applied_;
+        if (rk4) {
+          for (long s = 0; s < substeps; ++s) runge_kutta.step(f, t + s * h, y, h, project);
+          result.integrator_steps += substeps;
+        } else {
+          DormandPrince dormand_prince(adaptive);
+          const AdaptiveResult r = dormand_prince.integrate(f, t, t + interval, y, project);
+          result.integrator_steps += r.accepted_steps;
+          result.rejected_steps += r.rejected_steps;
+          if (r.status != AdaptiveResult::Status::Success) {
+            result.status = SimulationResult::Status::IntegratorFailed;
+            result.message = "Dormand-Prince failed at t = " + std::to_string(t) + " s (" +
+                             (r.status == AdaptiveResult::Status::StepTooSmall ? "step too small" : "too many steps") + ")";
+            break;
+          }
+          adaptive.initial_step = r.last_step;
         }
-        adaptive.initial_step = r.last_step;
+      } catch (const AttitudeSingularity&) {
+        throw;
+      } catch (const std::exception& error) {
+        result.status = SimulationResult::Status::Diverged;
+        result.message = "the state became non-finite during the step after t = " + std::to_string(t) + " s (" +
+                         error.what() + ")";
+        break;
       }
       if (!y.allFinite()) {
         result.status = SimulationResult::Status::Diverged;
