@@ -1,0 +1,204 @@
+// srtune run as a user would: the end-to-end tuning of the paper scenario
+// with Lambda free (gains srexec reads as they are, the report against the
+// physical limit, the plots), and bad input (inverted or non-positive
+// bounds, an unknown algorithm, a manoeuvre that cannot settle within the
+// scenario's duration): a clear message, a non-zero exit code, no gains file.
+// Needs the srtune and srexec targets built.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "control/execution_report.hpp"
+#include "control/scenario.hpp"
+
+namespace srw {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kSrtune = SRW_APPS_DIR "/srtune";
+const std::string kSrexec = SRW_APPS_DIR "/srexec";
+const std::string kPaper = SRW_DATA_DIR "/scenarios/paper.yaml";
+
+std::string quoted(const std::string& argument) {
+  std::string out = "'";
+  for (char c : argument) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+class SrtuneCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(kSrtune)) << kSrtune << " is not built (build the srtune target first)";
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    directory_ = fs::temp_directory_path() / (std::string("srw_srtune_") + info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  RunResult run(const std::string& program, const std::vector<std::string>& arguments) {
+    std::string command = quoted(program);
+    for (const std::string& a : arguments) command += " " + quoted(a);
+    const fs::path out = directory_ / "stdout.txt", err = directory_ / "stderr.txt";
+    command += " > " + quoted(out.string()) + " 2> " + quoted(err.string());
+    const int status = std::system(command.c_str());
+    RunResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = readFile(out);
+    result.err = readFile(err);
+    return result;
+  }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path path = directory_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+
+  // The paper scenario with another duration (robot path made absolute).
+  std::string paperWithDuration(double duration) {
+    std::string text = readFile(kPaper);
+    const std::string robot = "robot: ../robots/he2013.yaml";
+    text.replace(text.find(robot), robot.size(), "robot: " + std::string(SRW_DATA_DIR) + "/robots/he2013.yaml");
+    const std::string key = "duration: 40";
+    text.replace(text.find(key), key.size(), "duration: " + std::to_string(duration));
+    return write("scenario.yaml", text);
+  }
+
+  // Bad input: exit 2, the message names the field, nothing written.
+  void expectBadInput(const std::vector<std::string>& arguments, const std::string& words) {
+    const std::string output = (directory_ / "out").string();
+    std::vector<std::string> all = arguments;
+    all.insert(all.end(), {"--output", output, "--quiet"});
+    const RunResult r = run(kSrtune, all);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(output));
+  }
+
+  fs::path directory_;
+};
+
+TEST_F(SrtuneCli, LambdaFreeTuningSettlesNearThePhysicalLimitAndSrexecReadsTheGains) {
+  // The shipped Lambda-free tuning with a budget that keeps the test short.
+  std::string tuning = readFile(SRW_DATA_DIR "/tuning/paper_lambda.yaml");
+  tuning.replace(tuning.find("max_evaluations: 1000"), 21, "max_evaluations: 500");
+  tuning.replace(tuning.find("max_wall_time: 50"), 17, "max_wall_time: 35");
+  const std::string tuning_file = write("tuning.yaml", tuning);
+  const fs::path output = directory_ / "tuned";
+  const RunResult r = run(kSrtune, {kPaper, "--tuning", tuning_file, "--output", output.string(), "--seed", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+
+  // Every output, the executor's plots included.
+  for (const char* name : {"gains.yaml", "report.json", "convergence.csv", "convergence.png", "history.csv", "summary.json"})
+    EXPECT_TRUE(fs::exists(output / name)) << name;
+  const LoadedScenario paper = loadScenarioFile(kPaper);
+  for (const PlotFile& plot : plotFiles(paper.model)) EXPECT_TRUE(fs::exists(output / plot.name)) << plot.name;
+
+  const json report = json::parse(readFile(output / "report.json"));
+  EXPECT_EQ(report["status"], "tuned");
+  EXPECT_EQ(report["settings"]["seed"], 3);
+  const double initial = report["initial"]["settling_time_s"], tuned = report["tuned"]["settling_time_s"];
+  EXPECT_LT(tuned, initial);
+  EXPECT_TRUE(report["tuned"]["converged"].get<bool>());
+  EXPECT_LT(report["tuned"]["max_final_error_rad"].get<double>(), 1e-9);
+  EXPECT_TRUE(report["tuned"]["limits_respected"].get<bool>());
+  EXPECT_LE(report["tuned"]["peak_torque_base_Nm"].get<double>(), 100.0);
+  EXPECT_LE(report["tuned"]["peak_torque_joints_Nm"].get<double>(), 50.0);
+  EXPECT_GT(report["search"]["evaluations"].get<int>(), 0);
+  EXPECT_GT(report["search"]["evaluations_per_second"].get<double>(), 0.0);
+  EXPECT_TRUE(report["budget_limited"].is_boolean());
+  // Against the physical limit: a lower bound is never beaten; the ratio is
+  // what the note reports (the goal 1.3, requirement 1.5: see the
+  // tuning README for why the tracking law stays near 1.9).
+  const double bound = report["bound"]["per_axis"]["time_s"], ratio = report["bound"]["tuned_over_per_axis_bound"];
+  EXPECT_NEAR(ratio, tuned / bound, 1e-12);
+  EXPECT_GE(ratio, 1.0);
+  EXPECT_LT(ratio, 2.2);
+  RecordProperty("tuned_settling_time_s", std::to_string(tuned));
+  RecordProperty("per_axis_bound_s", std::to_string(bound));
+  RecordProperty("tuned_over_bound", std::to_string(ratio));
+  RecordProperty("evaluations", std::to_string(report["search"]["evaluations"].get<int>()));
+  RecordProperty("search_wall_time_s", std::to_string(report["search"]["search_wall_time_s"].get<double>()));
+  // With Lambda free the paper law's rate-1 bound is gone: faster than the
+  // paper law's best K over a sweep (8.3 s at K = 5, control/README.md) ...
+  EXPECT_LT(tuned, 8.3);
+
+  // srexec reads the gains file as it is, and finds the same settling time.
+  ASSERT_TRUE(fs::exists(kSrexec));
+  std::string scenario = readFile(kPaper);
+  scenario.replace(scenario.find("robot: ../robots/he2013.yaml"), 28, "robot: " + std::string(SRW_DATA_DIR) + "/robots/he2013.yaml");
+  const std::size_t gains_start = scenario.find("  gains:\n"), gains_end = scenario.find("  control_model:");
+  scenario.replace(gains_start, gains_end - gains_start, "  gains: {file: " + (output / "gains.yaml").string() + "}\n");
+  const std::string tuned_scenario = write("tuned_scenario.yaml", scenario);
+  const fs::path executed = directory_ / "executed";
+  const RunResult e = run(kSrexec, {tuned_scenario, "--output", executed.string(), "--quiet"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const json summary = json::parse(readFile(executed / "summary.json"));
+  EXPECT_EQ(summary["settling_time_s"].get<double>(), tuned);
+  EXPECT_TRUE(summary["converged"].get<bool>());
+}
+
+TEST_F(SrtuneCli, InvertedOrNonPositiveBoundsAreBadInput) {
+  expectBadInput({kPaper, "--tuning", write("t.yaml", "bounds: {K: [4, 2]}\n")}, "bounds.K: lower bound must be below");
+  expectBadInput({kPaper, "--tuning", write("t.yaml", "bounds: {K: [0, 2]}\n")}, "bounds.K: bounds must be positive");
+  expectBadInput({kPaper, "--tuning", write("t.yaml", "parameters: {Lambda: grouped}\nbounds: {Lambda: [-2, 2]}\n")},
+                 "bounds.Lambda");
+}
+
+TEST_F(SrtuneCli, AnUnknownAlgorithmIsBadInput) {
+  expectBadInput({kPaper, "--tuning", write("t.yaml", "search: {local: LN_NEWUOA_FAST}\n")},
+                 "search.local: unknown algorithm 'LN_NEWUOA_FAST'");
+  expectBadInput({kPaper, "--tuning", write("t.yaml", "search: {global: direct}\n")}, "search.global");
+}
+
+TEST_F(SrtuneCli, AManoeuvreTheLimitsCannotSettleWithinTheDurationIsRefused) {
+  // 3 s: below the per-axis bound (about 3.5 s): refused before any search.
+  expectBadInput({paperWithDuration(3.0)}, "simulation.duration: the manoeuvre cannot settle within the duration");
+}
+
+TEST_F(SrtuneCli, GainsThatCannotSettleWithinTheDurationEndWithAStatusAndNoGainsFile) {
+  // 4.5 s: above the bound, but no gains of this law settle that fast.
+  const std::string tuning = write("t.yaml", "search: {global: none, local: LN_BOBYQA, max_evaluations: 8}\n");
+  const fs::path output = directory_ / "out";
+  const RunResult r = run(kSrtune, {paperWithDuration(4.5), "--tuning", tuning, "--output", output.string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("do not settle"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no gains file written"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(output / "gains.yaml"));
+  ASSERT_TRUE(fs::exists(output / "report.json"));
+  EXPECT_EQ(json::parse(readFile(output / "report.json"))["status"], "not_settled");
+}
+
+TEST_F(SrtuneCli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(run(kSrtune, {kPaper}).exit_code, 2);  // --output missing
+  EXPECT_EQ(run(kSrtune, {kPaper, "--output", (directory_ / "o").string(), "--seed", "x"}).exit_code, 2);
+  EXPECT_EQ(run(kSrtune, {"--help"}).exit_code, 0);
+  const RunResult missing = run(kSrtune, {SRW_DATA_DIR "/scenarios/no_such.yaml", "--output", (directory_ / "o").string()});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_FALSE(fs::exists(directory_ / "o"));
+}
+
+}  // namespace
+}  // namespace srw
