@@ -9,7 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "control/control_model.hpp"
-#include "control/joint_trajectory.hpp"
+#include "core/joint_trajectory.hpp"
 #include "control/scenario.hpp"
 #include "control/simulation.hpp"
 #include "control/tracking_law.hpp"

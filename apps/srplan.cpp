@@ -1,0 +1,332 @@
+// srplan: plan a capture: from a target pose file to a collision-free,
+// base-disturbance-minimal joint trajectory for all arms. See --help.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "apps/support/app_main.hpp"
+#include "apps/support/gnuplot.hpp"
+#include "core/joint_trajectory.hpp"
+#include "core/output_file.hpp"
+#include "core/robot_file.hpp"
+#include "core/rotation.hpp"
+#include "core/state_file.hpp"
+#include "core/yaml_field.hpp"
+#include "planning/capture_planner.hpp"
+
+namespace {
+
+using namespace srw;
+using nlohmann::json;
+
+json toJson(const Vec3& v) { return json::array({v[0], v[1], v[2]}); }
+
+// The start: a state file, or a scenario file (srw-scenario/1) whose
+// `initial_state` is used and whose `robot` is the default robot.
+struct Start {
+  RobotState state;
+  std::string robot_file;
+};
+
+Start loadStart(const std::string& file, std::string robot_file) {
+  const YamlField root = loadYamlFile(file);
+  std::string format;
+  if (auto f = root.optional("format")) format = f->string();
+  if (format == "srw-scenario/1") {
+    if (robot_file.empty()) {
+      const std::filesystem::path robot = root["robot"].string();
+      robot_file = robot.is_absolute() ? robot.string()
+                                       : (std::filesystem::path(file).parent_path() / robot).lexically_normal().string();
+    }
+    const Model model = loadRobotFile(robot_file);
+    return {readRobotState(model, root["initial_state"]), robot_file};
+  }
+  if (robot_file.empty())
+    throw std::invalid_argument("--robot is required when --start is a state file (not a scenario)");
+  const Model model = loadRobotFile(robot_file);
+  return {loadStateFile(model, file), robot_file};
+}
+
+json figuresJson(const TrajectoryFigures& f) {
+  return {{"duration_s", f.duration},
+          {"free_base_final_drift_rad", f.final_drift},
+          {"free_base_final_drift_vector_rad", toJson(f.final_drift_vector)},
+          {"free_base_peak_drift_rad", f.peak_drift},
+          {"held_base_peak_torque_Nm", f.peak_base_torque},
+          {"held_base_peak_torque_axis_Nm", f.peak_base_torque_axis},
+          {"held_base_torque_rms_Nm", f.base_torque_rms},
+          {"peak_joint_torque_free_base_Nm", f.peak_joint_torque_free},
+          {"peak_joint_torque_held_base_Nm", f.peak_joint_torque_held},
+          {"peak_joint_rate_rad_s", f.peak_joint_rate},
+          {"joint_path_length_rad", f.joint_path_length}};
+}
+
+json clearanceJson(const ClearanceFigures& c) {
+  json categories = json::object();
+  for (int k = 0; k < kPairCategoryCount; ++k) {
+    if (!std::isfinite(c.minimum[k])) continue;
+    categories[pairCategoryName(static_cast<PairCategory>(k))] = {
+        {"distance_m", c.minimum[k]}, {"pair", c.pair[k]}, {"time_s", c.time[k]}};
+  }
+  json out = {{"clear", c.clear}, {"minimum_m", c.overall_minimum}, {"by_category", categories}};
+  if (!c.violation.empty()) out["violation"] = c.violation;
+  return out;
+}
+
+// A scenario for srexec that tracks the plan on the full plant with the
+// paper's controller (its section 3 gains and torque limits).
+std::string executionScenario(const Model& model, const std::string& robot_file, const CapturePlan& plan,
+                              const RobotState& start) {
+  std::ostringstream s;
+  s.precision(17);
+  const Eigen::Vector4d quat = start.q.segment<4>(3).normalized();
+  s << "# Written by srplan: tracks the plan (trajectory.csv) with the paper's controller\n"
+       "# on the full nonlinear plant. Run: srexec execute.yaml --output DIR\n"
+       "format: srw-scenario/1\n"
+       "name: capture\n"
+       "robot: "
+    << std::filesystem::absolute(robot_file).lexically_normal().string()
+    << "\n"
+       "initial_state:\n"
+       "  base:\n"
+       "    position: ["
+    << start.q[0] << ", " << start.q[1] << ", " << start.q[2]
+    << "]\n"
+       "    attitude_quaternion: ["
+    << quat[0] << ", " << quat[1] << ", " << quat[2] << ", " << quat[3]
+    << "]\n"
+       "  joints:\n"
+       "    unit: rad\n"
+       "    positions: [";
+  for (std::size_t a = 0; a < model.arms.size(); ++a) {
+    s << (a ? ", " : "") << "[";
+    const Arm& arm = model.arms[a];
+    for (std::size_t j = 0; j < arm.bodies.size(); ++j) s << (j ? ", " : "") << start.q[7 + arm.first_joint + j];
+    s << "]";
+  }
+  s << "]\n"
+       "reference:\n"
+       "  trajectory: trajectory.csv\n"
+       "controller:\n"
+       "  gains: {K: 1.5, Lambda: 1}\n"
+       "  control_model: paper\n"
+       "  period: 0.005\n"
+       "  model_update_interval: 0.005\n"
+       "  torque_limits: {base: [100, 100, 100], joints: 50}\n"
+       "simulation:\n"
+       "  duration: "
+    << std::ceil(plan.trajectory->duration()) + 20.0  // whole seconds: a whole number of control periods
+    << "\n"
+       "  plant: full\n"
+       "  integrator: rk4\n"
+       "  step: 0.005\n"
+       "  output_interval: 0.05\n"
+       "analysis:\n"
+       "  settling_band: 1.0e-3\n"
+       "  precision: 1.0e-9\n";
+  return s.str();
+}
+
+// Time histories for the plots: joints, predicted base attitude change,
+// held-base torque and clearance.
+std::string historyCsv(const Model& model, const CapturePlan& plan) {
+  const TrajectorySamples& s = plan.plan_samples;
+  std::ostringstream out;
+  out.precision(10);
+  out << "time_s";
+  for (int j = 0; j < model.nj; ++j) out << "," << model.bodies[model.joint_body[j]].name << "_rad";
+  out << ",drift_roll_rad,drift_pitch_rad,drift_yaw_rad,held_base_torque_Nm,clearance_m\n";
+  const Vec3 rpy0 = rollPitchYawFromRotation(plan.R_IB0);
+  for (std::size_t k = 0; k < s.time.size(); ++k) {
+    out << s.time[k];
+    for (int j = 0; j < model.nj; ++j) out << "," << s.joints[k][j];
+    Vec3 rpy = Vec3::Zero();
+    if (plan.base_mode == BaseMode::Free) rpy = rollPitchYawFromRotation(s.R_IB_free[k]) - rpy0;
+    out << "," << rpy[0] << "," << rpy[1] << "," << rpy[2] << "," << plan.plan_figures.base_torque_held[k].norm() << ","
+        << plan.plan_clearance.per_sample[k] << "\n";
+  }
+  return out.str();
+}
+
+bool writePlots(const Model& model, const CapturePlan& plan, const std::string& dir, double margin, std::string& error) {
+  const std::string data = dir + "/history.csv";
+  std::ostringstream g;
+  g << "set terminal pngcairo size 1000,650 font 'sans,10'\nset datafile separator ','\nset grid\nset key outside right\n"
+       "set xlabel 'time [s]'\n";
+  g << "set output '" << dir << "/joints.png'\nset title 'Planned joint angles (" << baseModeName(plan.base_mode)
+    << " base)'\nset ylabel 'joint angle [deg]'\nplot ";
+  for (int j = 0; j < model.nj; ++j)
+    g << (j ? ", " : "") << "'" << data << "' using 1:($" << j + 2 << "*180/pi) every ::1 with lines title '"
+      << model.bodies[model.joint_body[j]].name << "'";
+  g << "\n";
+  const int drift = model.nj + 2;
+  // A held base's curve is constant zero: give it a range (gnuplot would
+  // warn about an empty one).
+  g << "set output '" << dir << "/base_attitude.png'\nset key inside top left\n"
+    << (plan.base_mode == BaseMode::Held ? "set yrange [-1:1]\n" : "set autoscale y\n")
+    << "set title 'Predicted base attitude change (" << baseModeName(plan.base_mode)
+    << " base; held: the controller keeps it at zero)'\nset ylabel 'angle [mrad]'\nplot '" << data << "' using 1:($"
+    << drift << "*1000) every ::1 with lines lw 2 title 'roll', '' using 1:($" << drift + 1
+    << "*1000) every ::1 with lines lw 2 title 'pitch', '' using 1:($" << drift + 2
+    << "*1000) every ::1 with lines lw 2 title 'yaw'\n";
+  g << "set autoscale y\nset output '" << dir << "/base_torque.png'\nset title 'Base torque the attitude controller would need to hold the base'\n"
+    << "set ylabel 'torque [N m]'\nplot '" << data << "' using 1:" << drift + 3
+    << " every ::1 with lines lw 2 title '|T_B| (held base)'\n";
+  g << "set output '" << dir << "/clearance.png'\nset title 'Minimum clearance over all body pairs (after the pre-grasp the tools may touch the target)'\n"
+    << "set ylabel 'clearance [m]'\nset yrange [0:*]\nset arrow from graph 0, first " << margin << " to graph 1, first " << margin
+    << " nohead dt 2 lc rgb 'red'\nplot '" << data << "' using 1:" << drift + 4
+    << " every ::1 with lines lw 2 title 'minimum clearance', " << margin << " with lines dt 2 lc rgb 'red' title 'margin'\n";
+  return apps::runGnuplot(g.str(), error);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "srplan: plan the capture of a target by all arms of a free-floating space robot.\n"
+      "  srplan TARGET --robot ROBOT --start STATE_OR_SCENARIO --output DIR [options]\n"
+      "Stages: inverse kinematics of the grasps (and pre-grasps), an OMPL path in the joint space of\n"
+      "all arms to the pre-grasp, the straight approach, then Ipopt: a smooth trajectory that keeps\n"
+      "every pair of bodies at least --margin apart and disturbs the base least (free: attitude\n"
+      "drift from momentum conservation; held: the torque holding the attitude needs).\n"
+      "Writes DIR/trajectory.csv (srw-trajectory/1, for srexec), DIR/execute.yaml (an srexec\n"
+      "scenario tracking it), DIR/report.json, DIR/history.csv and PNG plots.\n"
+      "Exit codes: 0 planned; 1 no plan (unreachable handle, target overlapping the robot, no path\n"
+      "in the time budget, ...: report.json says which, no trajectory) or the optimiser failed\n"
+      "(the trajectory is the sampled path, flagged); 2 bad input; 3 internal error."};
+  std::string target_file, robot_file, start_file, output_dir, base_mode = "free", planner = "rrtconnect";
+  double margin = 0.02, time_budget = 20.0, duration = 0.0;
+  unsigned int seed = 1;
+  bool quiet = false;
+  app.add_option("target", target_file, "target file (YAML, srw-target/1 with mass and handles)")->required();
+  app.add_option("--robot", robot_file, "robot file (YAML, srw-robot/1); default: the scenario's");
+  app.add_option("--start", start_file, "start state (srw-state/1) or scenario (srw-scenario/1: its initial_state)")
+      ->required();
+  app.add_option("--output,-o", output_dir, "output directory (replaced when complete)")->required();
+  app.add_option("--base-mode", base_mode, "free (default: the base is left alone) or held (attitude controlled)")
+      ->check(CLI::IsMember({"free", "held"}));
+  app.add_option("--margin", margin, "required clearance between bodies [m] (default 0.02)")->check(CLI::NonNegativeNumber);
+  app.add_option("--time-budget", time_budget, "wall time for the whole plan [s] (default 20)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "seed of the sampling and the restarts (default 1)")->check(CLI::PositiveNumber);
+  app.add_option("--planner", planner, "rrtconnect (default), bitstar, abitstar, aitstar, prmstar");
+  app.add_option("--duration", duration, "trajectory duration before torque scaling [s] (default: from the path)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
+  if (const auto exit_code = apps::parseCommandLine(app, argc, argv)) return *exit_code;
+
+  return apps::runApp("srplan", [&] {
+    const Start start = loadStart(start_file, robot_file);
+    const Model model = loadRobotFile(start.robot_file);
+    const CaptureTarget target = loadCaptureTarget(model, target_file);
+    CapturePlannerOptions options;
+    options.base_mode = base_mode == "held" ? BaseMode::Held : BaseMode::Free;
+    options.margin = margin;
+    options.time_budget = time_budget;
+    options.seed = seed;
+    options.planner = samplingPlannerFromName(planner);
+    options.duration = duration;
+    const bool progress = !quiet && isatty(fileno(stderr));
+    if (progress) options.progress = [](const std::string& stage) { std::fprintf(stderr, "srplan: %s ...\n", stage.c_str()); };
+
+    StagedDirectory out(output_dir);
+    const CapturePlan plan = planCapture(model, target, start.state, options);
+    const bool has_trajectory = plan.trajectory != nullptr;
+
+    json report = {{"status", planStatusName(plan.status)},
+                   {"message", plan.message},
+                   {"target", target_file},
+                   {"robot", start.robot_file},
+                   {"start", start_file},
+                   {"base_mode", baseModeName(options.base_mode)},
+                   {"margin_m", margin},
+                   {"seed", seed},
+                   {"planner", samplingPlannerName(options.planner)},
+                   {"time_budget_s", time_budget},
+                   {"times_s",
+                    {{"goals", plan.times.goals},
+                     {"sampling", plan.times.sampling},
+                     {"optimization", plan.times.optimization},
+                     {"verification", plan.times.verification},
+                     {"total", plan.times.total}}}};
+    if (plan.status == PlanStatus::Unreachable)
+      report["unreachable"] = {{"arm", model.arms[plan.unreachable_arm].name}, {"distance_m", plan.out_of_reach}};
+    report["sampling"] = {{"solved", plan.sampling.solved},
+                          {"tree_states", plan.sampling.tree_states},
+                          {"raw_waypoints", plan.sampling.raw_waypoints},
+                          {"waypoints", plan.sampling.waypoints.size()},
+                          {"validity_checks", plan.sampling.validity_checks},
+                          {"motion_checks", plan.sampling.motion_checks},
+                          {"planning_time_s", plan.sampling.planning_time},
+                          {"simplification_time_s", plan.sampling.simplification_time}};
+    report["optimizer"] = {{"status", plan.optimizer.status},
+                           {"converged", plan.optimizer.converged},
+                           {"feasible", plan.optimizer.feasible},
+                           {"iterations", plan.optimizer.iterations},
+                           {"runs", plan.optimizer_runs},
+                           {"time_s", plan.optimizer.time},
+                           {"cost", plan.optimizer.cost},
+                           {"max_violation", plan.optimizer.max_violation}};
+    std::vector<std::string> files{"report.json"};
+    if (has_trajectory) {
+      const JointTrajectory trajectory = planTrajectory(model, plan);
+      writeFileAtomically(out.file("trajectory.csv"), formatJointTrajectoryCsv(trajectory));
+      writeFileAtomically(out.file("execute.yaml"), executionScenario(model, start.robot_file, plan, start.state));
+      writeFileAtomically(out.file("history.csv"), historyCsv(model, plan));
+      files.insert(files.end(), {"trajectory.csv", "execute.yaml", "history.csv"});
+      const double straight_drift = plan.straight_figures.final_drift;
+      report["trajectory"] = {{"file", "trajectory.csv"},
+                              {"base_mode", baseModeName(plan.base_mode)},
+                              {"fallback", plan.fallback},
+                              {"duration_s", plan.trajectory->duration()},
+                              {"pregrasp_time_s", plan.pregrasp_time},
+                              {"time_scale", plan.time_scale},
+                              {"knots", trajectory.knotCount()}};
+      report["predicted_final_tool_error"] = {{"position_m", plan.final_tool_position_error},
+                                              {"angle_rad", plan.final_tool_angle_error}};
+      report["clearance"] = clearanceJson(plan.plan_clearance);
+      json straight = figuresJson(plan.straight_figures);
+      straight["clearance"] = clearanceJson(plan.straight_clearance);
+      report["comparison"] = {
+          {"plan", figuresJson(plan.plan_figures)},
+          {"sampled_path", figuresJson(plan.sampled_figures)},
+          {"straight_interpolation", straight},
+          {"free_base_drift_reduction_vs_straight",
+           plan.plan_figures.final_drift > 0 ? json(straight_drift / plan.plan_figures.final_drift) : json(nullptr)},
+          {"note",
+           "figures of the plan, of the sampled path alone (rest-to-rest through its waypoints) and of straight "
+           "joint-space interpolation between the plan's end configurations over the plan's duration; free-base "
+           "drift from momentum conservation, held-base torque from inverse dynamics"}};
+      std::string error;
+      if (writePlots(model, plan, out.path(), margin, error)) {
+        files.insert(files.end(), {"joints.png", "base_attitude.png", "base_torque.png", "clearance.png"});
+      } else if (!quiet) {
+        std::fprintf(stderr, "srplan: %s\n", error.c_str());
+      }
+    }
+    report["files"] = files;
+    writeFileAtomically(out.file("report.json"), report.dump(2) + "\n");
+    out.commit();
+
+    if (!quiet) {
+      std::printf("srplan: %s%s%s\n", planStatusName(plan.status), plan.message.empty() ? "" : ": ",
+                  plan.message.c_str());
+      std::printf("srplan: goals %.3f s, sampling %.3f s (%d states), optimisation %.3f s (%d Ipopt iterations, %s), "
+                  "verification %.3f s, total %.3f s\n",
+                  plan.times.goals, plan.times.sampling, plan.sampling.tree_states, plan.times.optimization,
+                  plan.optimizer.iterations, plan.optimizer.status.c_str(), plan.times.verification, plan.times.total);
+      if (has_trajectory)
+        std::printf("srplan: %.2f s trajectory, %s base; free-base drift %.3g rad (straight interpolation %.3g rad); "
+                    "held-base peak torque %.3g N m (straight %.3g N m); minimum clearance %.4f m\n",
+                    plan.trajectory->duration(), baseModeName(plan.base_mode), plan.plan_figures.final_drift,
+                    plan.straight_figures.final_drift, plan.plan_figures.peak_base_torque,
+                    plan.straight_figures.peak_base_torque, plan.plan_clearance.overall_minimum);
+      std::printf("srplan: results in %s/\n", output_dir.c_str());
+    }
+    return plan.status == PlanStatus::Success ? apps::kExitOk : apps::kExitOutcome;
+  });
+}

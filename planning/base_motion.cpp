@@ -1,0 +1,162 @@
+#include "planning/base_motion.hpp"
+
+#include <Eigen/Cholesky>
+#include <stdexcept>
+
+#include "core/dynamics.hpp"
+#include "core/kinematics.hpp"
+#include "core/rotation.hpp"
+
+namespace srw {
+namespace {
+
+// Inertia of a point mass m at p about the origin: m (|p|^2 1 - p p^T).
+Mat3 pointInertia(double m, const Vec3& p) { return m * (p.squaredNorm() * Mat3::Identity() - p * p.transpose()); }
+
+}  // namespace
+
+BaseMotionData::BaseMotionData(const Model& model) {
+  std::size_t longest = 0;
+  for (const Arm& a : model.arms) {
+    ArmSums sums;
+    sums.H.setZero(3, static_cast<int>(a.bodies.size()));
+    sums.P.setZero(3, static_cast<int>(a.bodies.size()));
+    arm.push_back(sums);
+    longest = std::max(longest, a.bodies.size());
+    for (std::size_t i = 0; i < a.bodies.size(); ++i) {
+      const Body& body = model.bodies[a.bodies[i]];
+      const int expected_parent = i == 0 ? 0 : a.bodies[i - 1];
+      if (body.parent != expected_parent)
+        throw std::invalid_argument("BaseMotionData: arm " + a.name + " is not a serial chain from the base");
+    }
+  }
+  C.setZero(3, model.nj);
+  A.setZero(3, model.nj);
+  G.setZero(3, model.nj);
+  R.resize(longest);
+  origin.resize(longest);
+  axis.resize(longest);
+  p_cm.resize(longest);
+  inertia.resize(longest);
+}
+
+void updateArm(const Model& model, BaseMotionData& data, int arm_index, const ConstVectorRef& joints) {
+  const Arm& arm = model.arms[arm_index];
+  const int n = static_cast<int>(arm.bodies.size());
+  for (int i = 0; i < n; ++i) {
+    const Body& body = model.bodies[arm.bodies[i]];
+    const Mat3 R_P = i == 0 ? Mat3::Identity() : data.R[i - 1];
+    const Vec3 p_P = i == 0 ? Vec3::Zero() : data.origin[i - 1];
+    const Mat3 R_J = R_P * body.R_PJ;
+    data.R[i] = R_J * Eigen::AngleAxisd(joints[body.joint], body.axis_L).toRotationMatrix();
+    data.origin[i] = p_P + R_P * body.p_PJ;
+    data.axis[i] = R_J * body.axis_L;
+    data.p_cm[i] = data.origin[i] + data.R[i] * body.p_LCm;
+    data.inertia[i] = data.R[i] * body.I_Cm_L * data.R[i].transpose();
+  }
+  // Suffix sums over the bodies outboard of (and including) each joint.
+  BaseMotionData::ArmSums& sums = data.arm[arm_index];
+  double mass = 0.0;
+  Vec3 first = Vec3::Zero();
+  Mat3 second = Mat3::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    const Body& body = model.bodies[arm.bodies[i]];
+    mass += body.mass;
+    first += body.mass * data.p_cm[i];
+    second += data.inertia[i] + pointInertia(body.mass, data.p_cm[i]);
+    const Vec3& a = data.axis[i];
+    const Vec3& o = data.origin[i];
+    // A unit rate of joint i moves body k >= i with v_k = a x (p_k - o),
+    // w_k = a: sum m p x v + I a = second a - first x (a x o).
+    sums.H.col(i) = second * a - first.cross(a.cross(o));
+    sums.P.col(i) = a.cross(first - mass * o);
+  }
+  sums.mass = mass;
+  sums.first_moment = first;
+  sums.second_moment = second;
+}
+
+void combine(const Model& model, BaseMotionData& data) {
+  const Body& base = model.bodies[0];
+  double mass = base.mass;
+  Vec3 first = base.mass * base.p_LCm;
+  Mat3 second = base.I_Cm_L + pointInertia(base.mass, base.p_LCm);
+  for (const auto& sums : data.arm) {
+    mass += sums.mass;
+    first += sums.first_moment;
+    second += sums.second_moment;
+  }
+  data.mass = mass;
+  data.c_B = first / mass;
+  data.I_B = second - pointInertia(mass, data.c_B);
+  for (std::size_t a = 0; a < model.arms.size(); ++a) {
+    const Arm& arm = model.arms[a];
+    const auto& sums = data.arm[a];
+    for (std::size_t i = 0; i < arm.bodies.size(); ++i) {
+      const int joint = model.bodies[arm.bodies[i]].joint;
+      data.C.col(joint) = sums.P.col(i) / mass;
+      // About c instead of the base origin: L_c = L_origin - c x P.
+      data.A.col(joint) = sums.H.col(i) - data.c_B.cross(sums.P.col(i));
+    }
+  }
+  data.G = data.I_B.llt().solve(data.A);
+}
+
+void computeBaseMotion(const Model& model, BaseMotionData& data, const ConstVectorRef& joints) {
+  for (std::size_t a = 0; a < model.arms.size(); ++a) updateArm(model, data, static_cast<int>(a), joints);
+  combine(model, data);
+}
+
+Vec3 freeBaseAngularVelocity(const BaseMotionData& data, const ConstVectorRef& joint_rates) {
+  return -(data.G * joint_rates);
+}
+
+Vec3 heldBaseAngularMomentum(const BaseMotionData& data, const ConstVectorRef& joint_rates) {
+  return data.A * joint_rates;
+}
+
+VecX configurationWithCenterOfMass(const Model& model, BaseMotionData& data, const Mat3& R_IB, const Vec3& c_I,
+                                   const ConstVectorRef& joints) {
+  computeBaseMotion(model, data, joints);
+  VecX q(model.nq);
+  q.head<3>() = c_I - R_IB * data.c_B;
+  q.segment<4>(3) = quaternionFromRotation(R_IB);
+  q.tail(model.nj) = joints;
+  return q;
+}
+
+Vec3 systemCenterOfMass(const Model& model, BaseMotionData& data, const ConstVectorRef& q) {
+  computeBaseMotion(model, data, q.tail(model.nj));
+  return q.head<3>() + baseRotation(q) * data.c_B;
+}
+
+VecX zeroMomentumSpeeds(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& joint_rates) {
+  const MatX& M = massMatrix(model, data, q);
+  VecX u(model.nv);
+  u.tail(model.nj) = joint_rates;
+  u.head<6>() = -M.topLeftCorner<6, 6>().llt().solve(M.topRightCorner(6, model.nj) * joint_rates);
+  return u;
+}
+
+VecX capturedMotionForces(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& joint_rates,
+                          const ConstVectorRef& joint_accelerations, bool base_held) {
+  const MatX M = massMatrix(model, data, q);
+  VecX u = VecX::Zero(model.nv);
+  u.tail(model.nj) = joint_rates;
+  VecX u_dot = VecX::Zero(model.nv);
+  u_dot.tail(model.nj) = joint_accelerations;
+  if (base_held) {
+    // w_IB = 0; the base translates so that the linear momentum stays zero.
+    const auto M_vv = M.topLeftCorner<3, 3>();
+    u.head<3>() = -M_vv.llt().solve(M.topRightCorner(3, model.nj) * joint_rates);
+    const VecX Q0 = inverseDynamics(model, data, q, u, u_dot);
+    u_dot.head<3>() = -M_vv.llt().solve(Q0.head<3>());  // zero base force
+  } else {
+    u.head<6>() = -M.topLeftCorner<6, 6>().llt().solve(M.topRightCorner(6, model.nj) * joint_rates);
+    const VecX Q0 = inverseDynamics(model, data, q, u, u_dot);
+    u_dot.head<6>() = -M.topLeftCorner<6, 6>().llt().solve(Q0.head<6>());  // zero base wrench
+  }
+  return inverseDynamics(model, data, q, u, u_dot);
+}
+
+}  // namespace srw

@@ -1,0 +1,630 @@
+#include "planning/capture_planner.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "core/kinematics.hpp"
+#include "core/rotation.hpp"
+#include "planning/configuration_checker.hpp"
+#include "planning/so3.hpp"
+
+namespace srw {
+
+const char* planStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Success: return "success";
+    case PlanStatus::Unreachable: return "unreachable";
+    case PlanStatus::TargetOverlapsRobot: return "target_overlaps_robot";
+    case PlanStatus::StartInCollision: return "start_in_collision";
+    case PlanStatus::GraspInCollision: return "grasp_in_collision";
+    case PlanStatus::NoPathWithinBudget: return "no_path_within_budget";
+    case PlanStatus::OptimizerNotConverged: return "optimizer_not_converged";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A reference for the optimiser's warm start: the sampled polyline over
+// [0, t_switch] and the approach polyline over [t_switch, T], each traversed
+// by arc length with a minimum-jerk profile (rest at both ends of a phase).
+class PhasedPolyline : public JointPath {
+ public:
+  PhasedPolyline(std::vector<VecX> first, std::vector<VecX> second, double t_switch, double duration)
+      : phases_{std::move(first), std::move(second)}, t_switch_(t_switch), duration_(duration) {}
+  double duration() const override { return duration_; }
+  void evaluate(double t, VecX& position, VecX& rate, VecX& acceleration) const override {
+    const int phase = t <= t_switch_ ? 0 : 1;
+    const double begin = phase == 0 ? 0.0 : t_switch_, end = phase == 0 ? t_switch_ : duration_;
+    const double tau = std::clamp((t - begin) / std::max(end - begin, 1e-12), 0.0, 1.0);
+    const double s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+    position = along(phases_[phase], s);
+    rate.setZero(position.size());
+    acceleration.setZero(position.size());
+  }
+  std::vector<double> knotTimes() const override { return {0.0, t_switch_, duration_}; }
+  std::unique_ptr<JointPath> timeScaled(double factor) const override {
+    return std::make_unique<PhasedPolyline>(phases_[0], phases_[1], t_switch_ * factor, duration_ * factor);
+  }
+
+ private:
+  static VecX along(const std::vector<VecX>& points, double s) {
+    if (points.size() == 1) return points.front();
+    std::vector<double> cumulative{0.0};
+    for (std::size_t i = 1; i < points.size(); ++i)
+      cumulative.push_back(cumulative.back() + (points[i] - points[i - 1]).norm());
+    const double target = s * cumulative.back();
+    for (std::size_t i = 1; i < points.size(); ++i)
+      if (target <= cumulative[i] || i + 1 == points.size()) {
+        const double length = cumulative[i] - cumulative[i - 1];
+        const double f = length > 0.0 ? std::clamp((target - cumulative[i - 1]) / length, 0.0, 1.0) : 1.0;
+        return points[i - 1] + f * (points[i] - points[i - 1]);
+      }
+    return points.back();
+  }
+  std::vector<VecX> phases_[2];
+  double t_switch_, duration_;
+};
+
+struct Candidate {
+  VecX joints;  // whole-robot joints of the solve it came from
+  double score = 0.0;
+};
+
+class Planner {
+ public:
+  Planner(const Model& model, const CaptureTarget& target, const RobotState& start,
+          const CapturePlannerOptions& options)
+      : model_(model), target_(target), options_(options), data_(model), base_(model), began_(Clock::now()) {
+    if (start.u.size() != model.nv || start.q.size() != model.nq)
+      throw std::invalid_argument("planCapture: the start state does not fit the robot");
+    if (start.u.norm() > 1e-12)
+      throw std::invalid_argument("planCapture: the start state must be at rest (capture planning assumes zero momentum)");
+    if (!(options.margin >= 0.0) || !(options.resolution > 0.0) || !(options.time_budget > 0.0))
+      throw std::invalid_argument("planCapture: margin >= 0, resolution > 0 and a positive time budget are required");
+    if (!(options.torque_safety > 0.0 && options.torque_safety <= 1.0))
+      throw std::invalid_argument("planCapture: torque_safety must be in (0, 1]");
+    const int nj = model.nj;
+    bounds_.lower.resize(nj);
+    bounds_.upper.resize(nj);
+    rate_limit_.resize(nj);
+    acceleration_limit_.setConstant(nj, options.default_acceleration_limit);
+    torque_limit_.resize(nj);
+    for (int j = 0; j < nj; ++j) {
+      const JointLimits& limits = model.bodies[model.joint_body[j]].limits;
+      bounds_.lower[j] = limits.position_min.value_or(-options.default_position_limit);
+      bounds_.upper[j] = limits.position_max.value_or(options.default_position_limit);
+      rate_limit_[j] = limits.rate.value_or(options.default_rate_limit);
+      torque_limit_[j] = limits.torque.value_or(options.default_torque_limit);
+    }
+    start_q_ = start.q;
+    normalizeConfiguration(model, start_q_);
+    start_ = start_q_.tail(nj);
+    for (int j = 0; j < nj; ++j)
+      if (start_[j] < bounds_.lower[j] || start_[j] > bounds_.upper[j])
+        throw std::invalid_argument("planCapture: start joint " + model.bodies[model.joint_body[j]].name +
+                                    " is outside the planning bounds");
+    placement_.R_IB = baseRotation(start_q_);
+    placement_.c_I = systemCenterOfMass(model, base_, start_q_);
+
+    std::vector<WorldObject> world{targetWorldObject(target.geometry)};
+    full_ = std::make_unique<CollisionModel>(model, world);
+    std::vector<std::pair<std::string, std::string>> touching;
+    for (const Handle& h : target.handles)
+      touching.emplace_back(model.bodies[model.arms[h.arm].bodies.back()].name, target.geometry.name);
+    grasp_ = std::make_unique<CollisionModel>(full_->withAllowedPairs(touching));
+    planning_margin_ = options.margin + options.resolution;
+
+    grasp_goals_.assign(model.arms.size(), std::nullopt);
+    for (const Handle& h : target.handles) {
+      grasp_goals_[h.arm] = target.graspPose(h);
+      ArmGoal goal;
+      goal.arm = h.arm;
+      goal.X_IG = target.graspPose(h);
+      goal.X_IPre = target.preGraspPose(h);
+      goals_.push_back(goal);
+    }
+  }
+
+  CapturePlan run() {
+    CapturePlan plan;
+    plan.R_IB0 = placement_.R_IB;
+    plan.c_I = placement_.c_I;
+    plan.start_joints = start_;
+    plan.base_mode = options_.base_mode;
+    if (checkStart(plan) && findGoals(plan) && sample(plan)) optimizeAndVerify(plan);
+    plan.times.total = secondsSince(began_);
+    return plan;
+  }
+
+ private:
+  void progress(const std::string& message) const {
+    if (options_.progress) options_.progress(message);
+  }
+  double remaining() const { return options_.time_budget - secondsSince(began_); }
+  // The final trajectory is verified at the margin itself: at or above it at
+  // every sample, and (the continuous check's guarantee) at or above it less
+  // the resolution between samples. Goals and sampled paths are checked at
+  // margin + resolution, so that their straight segments keep the margin.
+  double verificationMargin() const { return std::max(0.0, planning_margin_ - options_.resolution); }
+
+  bool checkStart(CapturePlan& plan) {
+    CollisionData cd(*full_);
+    const ClearanceResult r = clearance(*full_, cd, start_q_);
+    for (PairCategory c : {PairCategory::ArmWorld, PairCategory::BaseWorld}) {
+      const PairDistance& d = r.category(c);
+      if (d.pair >= 0 && d.distance < 0.0) {
+        plan.status = PlanStatus::TargetOverlapsRobot;
+        plan.message = "the target overlaps the robot in the start state: " + full_->pairName(d.pair) + " " +
+                       std::to_string(-d.distance) + " m deep";
+        return false;
+      }
+    }
+    if (r.minimum.pair >= 0 && r.minimum.distance < 0.0) {
+      plan.status = PlanStatus::StartInCollision;
+      plan.message = "the start state is in collision: " + full_->pairName(r.minimum.pair);
+      return false;
+    }
+    if (r.minimum.pair >= 0 && r.minimum.distance < planning_margin_) {
+      // A start closer than the margin (a stowed posture may be): the plan
+      // may not make it worse, and must get clear of it.
+      start_clearance_ = r.minimum.distance;
+      planning_margin_ = std::max(0.0, r.minimum.distance - options_.resolution);
+      plan.message = "start clearance " + std::to_string(r.minimum.distance) + " m (" +
+                     full_->pairName(r.minimum.pair) + ") is below the margin: margin lowered to " +
+                     std::to_string(planning_margin_) + " m";
+    }
+    return true;
+  }
+
+  // ------------------------------------------------------------ goals
+  bool findGoals(CapturePlan& plan) {
+    const auto t0 = Clock::now();
+    progress("goal configurations (inverse kinematics)");
+    CollisionChecker grasp_checker(*grasp_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
+    CollisionChecker full_checker(*full_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
+    const int arms = static_cast<int>(model_.arms.size());
+    std::mt19937 rng(options_.seed);
+    // Seeds: the start, the all-zero posture (clamped into the bounds; from
+    // it a target in an arm's plane keeps the solve in that plane) and a
+    // slightly bent one, then random postures.
+    VecX bent = VecX::Zero(model_.nj);  // off the straight arm's singularity
+    for (int j = 0; j < model_.nj; ++j) bent[j] = (j % 2 ? 0.2 : -0.2);
+    std::vector<VecX> seeds{start_, bounds_.clamp(VecX::Zero(model_.nj)), bounds_.clamp(bent)};
+    for (int s = 3; s < options_.ik_seeds; ++s) {
+      VecX seed(model_.nj);
+      for (int j = 0; j < model_.nj; ++j)
+        seed[j] = std::uniform_real_distribution<double>(bounds_.lower[j], bounds_.upper[j])(rng);
+      seeds.push_back(seed);
+    }
+    auto armScore = [&](const VecX& joints, int arm) {
+      const VecX q = configurationWithCenterOfMass(model_, base_, placement_.R_IB, placement_.c_I, joints);
+      const Arm& a = model_.arms[arm];
+      const VecX own = joints.segment(a.first_joint, a.bodies.size());
+      const double to_bound = std::min((own - bounds_.lower.segment(a.first_joint, a.bodies.size())).minCoeff(),
+                                       (bounds_.upper.segment(a.first_joint, a.bodies.size()) - own).minCoeff());
+      // Less travel from the start means a shorter, less disturbing motion.
+      const double travel = (own - start_.segment(a.first_joint, a.bodies.size())).cwiseAbs().maxCoeff();
+      // The arm on its own (self, base, target): clashes with the other arms
+      // are resolved when the arms' choices are combined.
+      const double clear = grasp_checker.clearance(joints, arm, false);
+      const double manip = manipulability(model_, data_, arm, q);
+      return std::min(clear, 0.2) + 0.05 * manip + 0.2 * std::min(to_bound, 0.5) - 0.05 * travel;
+    };
+    std::vector<std::vector<Candidate>> candidates(arms);
+    for (const VecX& seed : seeds) {
+      const IkResult r = solveRobotIk(model_, data_, base_, placement_, grasp_goals_, seed, bounds_);
+      const VecX q = configurationWithCenterOfMass(model_, base_, placement_.R_IB, placement_.c_I, r.joints);
+      for (int a = 0; a < arms; ++a) {
+        if (!grasp_goals_[a]) continue;
+        const Vec6 e = toolPoseError(model_, data_, a, *grasp_goals_[a], q);
+        if (e.head<3>().norm() > 1e-8 || e.tail<3>().norm() > 1e-8) continue;
+        const Arm& arm = model_.arms[a];
+        bool duplicate = false;
+        for (const Candidate& c : candidates[a])
+          duplicate = duplicate || (c.joints.segment(arm.first_joint, arm.bodies.size()) -
+                                    r.joints.segment(arm.first_joint, arm.bodies.size()))
+                                           .norm() < 1e-3;
+        if (!duplicate) candidates[a].push_back({r.joints, armScore(r.joints, a)});
+      }
+    }
+    for (int a = 0; a < arms; ++a) {
+      if (!grasp_goals_[a] || !candidates[a].empty()) continue;
+      // Out of reach: how close the tool points get with the orientation the
+      // handles require (a heavy weight on the rotation error), every arm
+      // reaching at once (the base recoils from all of them).
+      IkOptions oriented;
+      oriented.orientation_length = 100.0;
+      double best = std::numeric_limits<double>::infinity();
+      for (const VecX& seed : seeds) {
+        const IkResult r = solveRobotIk(model_, data_, base_, placement_, grasp_goals_, seed, bounds_, oriented);
+        const VecX q = configurationWithCenterOfMass(model_, base_, placement_.R_IB, placement_.c_I, r.joints);
+        best = std::min(best, toolPoseError(model_, data_, a, *grasp_goals_[a], q).head<3>().norm());
+      }
+      plan.status = PlanStatus::Unreachable;
+      plan.unreachable_arm = a;
+      plan.out_of_reach = best < 1e-6 ? 0.0 : best;
+      plan.message = "the handle of " + model_.arms[a].name + " is out of reach" +
+                     (best < 1e-6 ? " (its position is reachable, its orientation is not)"
+                                  : " by " + std::to_string(best) + " m (tool point, at the handle's orientation)");
+      plan.times.goals = secondsSince(t0);
+      return false;
+    }
+    for (auto& list : candidates)
+      std::sort(list.begin(), list.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+
+    // Combinations of the arms' best candidates, best total score first: a
+    // combination must be clear as it stands (arm-arm clashes show here);
+    // then the base is re-placed, each arm's self-motion improves its
+    // posture among the others, and the approach must be clear.
+    constexpr std::size_t kPerArm = 4;
+    std::vector<std::vector<std::size_t>> combinations{{}};
+    for (int a = 0; a < arms; ++a) {
+      std::vector<std::vector<std::size_t>> extended;
+      const std::size_t options_a = grasp_goals_[a] ? std::min(kPerArm, candidates[a].size()) : 1;
+      for (const auto& partial : combinations)
+        for (std::size_t k = 0; k < options_a; ++k) {
+          extended.push_back(partial);
+          extended.back().push_back(k);
+        }
+      combinations = std::move(extended);
+    }
+    auto totalScore = [&](const std::vector<std::size_t>& choice) {
+      double sum = 0.0;
+      for (int a = 0; a < arms; ++a)
+        if (grasp_goals_[a]) sum += candidates[a][choice[a]].score;
+      return sum;
+    };
+    std::stable_sort(combinations.begin(), combinations.end(),
+                     [&](const auto& x, const auto& y) { return totalScore(x) > totalScore(y); });
+    std::string last_problem = "every combination of the arms' postures clashes";
+    int refined = 0;
+    for (const auto& choice : combinations) {
+      if (refined >= 6) break;
+      VecX joints = start_;
+      for (int a = 0; a < arms; ++a) {
+        if (!grasp_goals_[a]) continue;
+        const Arm& arm = model_.arms[a];
+        joints.segment(arm.first_joint, arm.bodies.size()) =
+            candidates[a][choice[a]].joints.segment(arm.first_joint, arm.bodies.size());
+      }
+      if (!grasp_checker.isValid(joints)) continue;
+      ++refined;
+      IkResult combined = solveRobotIk(model_, data_, base_, placement_, grasp_goals_, joints, bounds_);
+      if (!combined.converged) {
+        last_problem = "the combined inverse kinematics did not converge";
+        continue;
+      }
+      for (int a = 0; a < arms; ++a) {
+        if (!grasp_goals_[a]) continue;
+        const IkResult improved = searchSelfMotion(
+            model_, data_, base_, placement_, grasp_goals_, combined, a, bounds_,
+            [&](const VecX& j) { return grasp_checker.clearance(j, -1) < planning_margin_ ? -1e9 : armScore(j, a); });
+        if (grasp_checker.isValid(improved.joints)) combined = improved;
+      }
+      std::vector<VecX> approach;
+      if (!grasp_checker.isValid(combined.joints)) {
+        last_problem = "the grasp posture is closer than the margin";
+      } else if (approachPath(combined.joints, grasp_checker, full_checker, approach, last_problem)) {
+        plan.grasp_joints = combined.joints;
+        plan.pregrasp_joints = approach.front();
+        plan.approach_path = approach;
+        plan.times.goals = secondsSince(t0);
+        return true;
+      }
+    }
+    plan.status = PlanStatus::GraspInCollision;
+    plan.message = "no goal posture clear by the margin: " + last_problem;
+    plan.times.goals = secondsSince(t0);
+    return false;
+  }
+
+  // The straight approach, computed from the grasp backwards: all tools move
+  // back along their approach directions together, 1 cm per step.
+  bool approachPath(const VecX& grasp, CollisionChecker& grasp_checker, CollisionChecker& full_checker,
+                    std::vector<VecX>& path, std::string& problem) {
+    double longest = 0.0;
+    for (const Handle& h : target_.handles) longest = std::max(longest, h.standoff);
+    const int steps = std::max(2, static_cast<int>(std::ceil(longest / 0.01)));
+    std::vector<VecX> backwards{grasp};
+    VecX joints = grasp;
+    for (int k = 1; k <= steps; ++k) {
+      std::vector<std::optional<Eigen::Isometry3d>> goals(model_.arms.size());
+      const double s = static_cast<double>(k) / steps;
+      for (const Handle& h : target_.handles) {
+        Eigen::Isometry3d X = target_.graspPose(h);
+        X.translation() -= s * h.standoff * target_.approachDirection(h);
+        goals[h.arm] = X;
+      }
+      const IkResult r = solveRobotIk(model_, data_, base_, placement_, goals, joints, bounds_);
+      if (!r.converged || (r.joints - joints).norm() > 0.5) {
+        problem = "the straight approach leaves the arms' reach or jumps between postures";
+        return false;
+      }
+      joints = r.joints;
+      backwards.push_back(joints);
+    }
+    path.assign(backwards.rbegin(), backwards.rend());
+    if (!full_checker.isValid(path.front())) {
+      problem = "the pre-grasp posture is closer than the margin";
+      return false;
+    }
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+      if (!grasp_checker.isValid(path[i + 1]) || !grasp_checker.isMotionValid(path[i], path[i + 1])) {
+        problem = "the straight approach is not clear by the margin";
+        return false;
+      }
+    return true;
+  }
+
+  // ------------------------------------------------------------ sampling
+  bool sample(CapturePlan& plan) {
+    progress("sampling-based path to the pre-grasp (OMPL)");
+    CollisionChecker checker(*full_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
+    SamplingPlannerOptions sampling;
+    sampling.planner = options_.planner;
+    sampling.seed = options_.seed;
+    sampling.time_budget = std::max(0.05, 0.5 * remaining());
+    plan.sampling = planJointPath(checker, bounds_, start_, plan.pregrasp_joints, sampling);
+    plan.times.sampling = plan.sampling.planning_time + plan.sampling.simplification_time;
+    if (!plan.sampling.solved) {
+      plan.status = PlanStatus::NoPathWithinBudget;
+      plan.message = "no path to the pre-grasp within " + std::to_string(sampling.time_budget) + " s";
+      return false;
+    }
+    plan.sampled_path = plan.sampling.waypoints;
+    return true;
+  }
+
+  // ------------------------------------------------------------ optimisation
+  double maxJointTravel(const std::vector<VecX>& points) const {
+    VecX travel = VecX::Zero(model_.nj);
+    for (std::size_t i = 1; i < points.size(); ++i) travel += (points[i] - points[i - 1]).cwiseAbs();
+    return (travel.array() / rate_limit_.array()).maxCoeff();  // [s] at the rate limit
+  }
+
+  std::vector<VecX> fallbackWaypoints(const CapturePlan& plan) const {
+    std::vector<VecX> waypoints = plan.sampled_path;
+    waypoints.insert(waypoints.end(), plan.approach_path.begin() + 1, plan.approach_path.end());
+    return waypoints;
+  }
+
+  // Slows a path down until its torques (and rates) are within the limits
+  // times the safety factor. Torques scale as 1/s^2 (no gravity).
+  std::unique_ptr<JointPath> withinLimits(const JointPath& path, BaseMode mode, double& factor) const {
+    const TrajectorySamples s = sampleTrajectory(model_, path, mode, placement_.R_IB, placement_.c_I, 4, 100, 1);
+    const TrajectoryFigures f = trajectoryFigures(model_, s, mode);
+    factor = 1.0;
+    for (std::size_t k = 0; k < s.time.size(); ++k) {
+      factor = std::max(factor, (s.joint_rates[k].cwiseAbs().array() / rate_limit_.array()).maxCoeff());
+      const VecX& tau = f.joint_torque[k];
+      factor = std::max(factor, std::sqrt((tau.cwiseAbs().array() / (options_.torque_safety * torque_limit_.array())).maxCoeff()));
+      if (mode == BaseMode::Held)
+        factor = std::max(factor, std::sqrt(f.base_torque_held[k].cwiseAbs().maxCoeff() /
+                                            (options_.torque_safety * options_.base_torque_limit)));
+    }
+    factor *= 1.0 + 1e-9;
+    return path.timeScaled(factor);
+  }
+
+  void optimizeAndVerify(CapturePlan& plan) {
+    const auto t0 = Clock::now();
+    progress("trajectory optimisation (Ipopt)");
+    const int n = options_.control_points;
+    const int intervals = n - 3;
+    double T_transfer = 0.0, T_approach = 0.0;
+    if (options_.duration > 0.0) {
+      T_transfer = 0.75 * options_.duration;
+      T_approach = 0.25 * options_.duration;
+    } else {
+      // Peak rates of a minimum-jerk traversal are 15/8 of the mean; aim at
+      // 80 % of the rate limits.
+      T_transfer = std::max(3.0, 15.0 / 8.0 / 0.8 * maxJointTravel(plan.sampled_path));
+      double longest = 0.0;
+      for (const Handle& h : target_.handles) longest = std::max(longest, h.standoff);
+      T_approach = std::max({2.0, 15.0 / 8.0 * longest / options_.approach_speed,
+                             15.0 / 8.0 / 0.8 * maxJointTravel(plan.approach_path)});
+    }
+    const double h = (T_transfer + T_approach) / intervals;
+    const int approach_intervals = std::clamp(static_cast<int>(std::lround(T_approach / h)), 1, intervals - 2);
+    const double T = h * intervals;
+    const double t_pre = h * (intervals - approach_intervals);
+
+    TrajectoryProblemData data;
+    data.model = &model_;
+    data.collision = full_.get();
+    data.grasp_collision = grasp_.get();
+    data.R_IB0 = placement_.R_IB;
+    data.c_I = placement_.c_I;
+    data.start_joints = start_;
+    data.goals = goals_;
+    data.bounds = bounds_;
+    data.rate_limit = rate_limit_;
+    TrajectoryProblemSettings settings = options_.weights;
+    settings.base_mode = options_.base_mode;
+    settings.duration = T;
+    settings.control_points = n;
+    settings.approach_intervals = approach_intervals;
+    settings.subsamples = options_.subsamples;
+    // Grid points are ~T/N apart: a small allowance keeps the clearance at
+    // the margin between them too (the verification checks it continuously).
+    double nlp_margin = planning_margin_ + 0.005;
+    const PhasedPolyline reference(plan.sampled_path, plan.approach_path, t_pre, T);
+
+    std::unique_ptr<JointPath> result;
+    for (int run = 0; run < 2 && remaining() > 0.0; ++run) {
+      settings.margin = nlp_margin;
+      TrajectoryProblem problem(data, settings);
+      const VecX x0 = run == 0 ? problem.initialGuess(reference) : last_x_;
+      problem.normaliseCosts(x0);
+      problem.relaxClearanceBounds(x0, verificationMargin());
+      OptimizerOptions optimizer = options_.optimizer;
+      optimizer.max_time = std::min(optimizer.max_time, std::max(0.1, remaining()));
+      plan.optimizer = optimize(problem, problem.variableLower(), problem.variableUpper(), problem.constraintLower(),
+                                problem.constraintUpper(), x0, optimizer);
+      ++plan.optimizer_runs;
+      last_x_ = plan.optimizer.x;
+      // A feasible last iterate is a valid trajectory even when Ipopt stopped
+      // at its limits before certifying optimality (reported as such).
+      if (!plan.optimizer.feasible) break;
+      const CubicBSplinePath spline = problem.path(plan.optimizer.x);
+      double factor = 1.0;
+      std::unique_ptr<JointPath> scaled = withinLimits(spline, options_.base_mode, factor);
+      progress("verification (continuous clearance check)");
+      const auto t_verify = Clock::now();
+      TrajectorySamples samples =
+          sampleTrajectory(model_, *scaled, options_.base_mode, placement_.R_IB, placement_.c_I);
+      ClearanceFigures clearance = trajectoryClearanceFigures(*full_, *grasp_, samples, t_pre * factor,
+                                                              verificationMargin(), options_.resolution);
+      plan.times.verification += secondsSince(t_verify);
+      if (clearance.clear) {
+        plan.time_scale = factor;
+        plan.pregrasp_time = t_pre * factor;
+        plan.plan_samples = std::move(samples);
+        plan.plan_clearance = std::move(clearance);
+        result = std::move(scaled);
+        break;
+      }
+      // Raise the margin by the shortfall and try once more from here.
+      nlp_margin += std::max(verificationMargin() - clearance.overall_minimum, 0.0) + 0.005;
+      plan.message = "clearance re-check failed (" + clearance.violation + "); optimised again with margin " +
+                     std::to_string(nlp_margin) + " m";
+    }
+    plan.times.optimization = secondsSince(t0) - plan.times.verification;
+
+    if (result) {
+      plan.trajectory = std::move(result);
+      plan.status = PlanStatus::Success;
+    } else {
+      // Fallback: the sampled path and the approach, rest-to-rest, with the
+      // base held (the path was checked at the start attitude).
+      plan.status = PlanStatus::OptimizerNotConverged;
+      plan.fallback = true;
+      plan.base_mode = BaseMode::Held;
+      plan.message = (plan.message.empty() ? "" : plan.message + "; ") + "Ipopt: " + plan.optimizer.status +
+                     "; the trajectory is the sampled path, time-parameterised, base held";
+      const WaypointPath waypoints =
+          WaypointPath::withLimits(fallbackWaypoints(plan), 0.8 * rate_limit_, acceleration_limit_);
+      double factor = 1.0;
+      plan.trajectory = withinLimits(waypoints, BaseMode::Held, factor);
+      plan.time_scale = factor;
+      plan.pregrasp_time = factor * waypoints.knotTimes()[plan.sampled_path.size() - 1];
+      const auto t_verify = Clock::now();
+      plan.plan_samples = sampleTrajectory(model_, *plan.trajectory, BaseMode::Held, placement_.R_IB, placement_.c_I);
+      plan.plan_clearance = trajectoryClearanceFigures(*full_, *grasp_, plan.plan_samples, plan.pregrasp_time,
+                                                       verificationMargin(), options_.resolution);
+      plan.times.verification += secondsSince(t_verify);
+    }
+    figures(plan);
+  }
+
+  void figures(CapturePlan& plan) {
+    plan.plan_figures = trajectoryFigures(model_, plan.plan_samples, plan.base_mode);
+    const WaypointPath sampled = WaypointPath::withLimits(fallbackWaypoints(plan), 0.8 * rate_limit_, acceleration_limit_);
+    plan.sampled_figures = trajectoryFigures(
+        model_, sampleTrajectory(model_, sampled, plan.base_mode, placement_.R_IB, placement_.c_I), plan.base_mode);
+    const VecX end = plan.plan_samples.joints.back();
+    const WaypointPath straight({start_, end}, {plan.trajectory->duration()});
+    const TrajectorySamples straight_samples =
+        sampleTrajectory(model_, straight, plan.base_mode, placement_.R_IB, placement_.c_I);
+    plan.straight_figures = trajectoryFigures(model_, straight_samples, plan.base_mode);
+    plan.straight_clearance = trajectoryClearanceFigures(*full_, *grasp_, straight_samples, plan.pregrasp_time,
+                                                         verificationMargin(), options_.resolution);
+    // Predicted tool errors at the end, at the base pose the motion produces.
+    const VecX& q_end = plan.plan_samples.configuration.back();
+    for (const ArmGoal& goal : goals_) {
+      const Vec6 e = toolPoseError(model_, data_, goal.arm, goal.X_IG, q_end);
+      plan.final_tool_position_error = std::max(plan.final_tool_position_error, e.head<3>().norm());
+      plan.final_tool_angle_error = std::max(plan.final_tool_angle_error, e.tail<3>().norm());
+    }
+  }
+
+  const Model& model_;
+  const CaptureTarget& target_;
+  const CapturePlannerOptions& options_;
+  Data data_;
+  BaseMotionData base_;
+  Clock::time_point began_;
+  JointBounds bounds_;
+  VecX rate_limit_, acceleration_limit_, torque_limit_;
+  VecX start_q_, start_;
+  BasePlacement placement_;
+  std::unique_ptr<CollisionModel> full_, grasp_;
+  double planning_margin_ = 0.0;
+  double start_clearance_ = std::numeric_limits<double>::infinity();
+  std::vector<std::optional<Eigen::Isometry3d>> grasp_goals_;
+  std::vector<ArmGoal> goals_;
+  VecX last_x_;
+};
+
+}  // namespace
+
+CapturePlan planCapture(const Model& model, const CaptureTarget& target, const RobotState& start,
+                        const CapturePlannerOptions& options) {
+  Planner planner(model, target, start, options);
+  return planner.run();
+}
+
+namespace {
+
+// Roll-pitch-yaw rates from the base angular velocity (base axes) for
+// R_IB = Rz(yaw) Ry(pitch) Rx(roll): w_B = E rpy_dot with
+// E = [[1, 0, -sin p], [0, cos r, sin r cos p], [0, -sin r, cos r cos p]].
+Vec3 rollPitchYawRates(const Vec3& rpy, const Vec3& w_IB_B) {
+  const double sr = std::sin(rpy[0]), cr = std::cos(rpy[0]);
+  const double sp = std::sin(rpy[1]), cp = std::cos(rpy[1]);
+  if (!(std::abs(cp) > 1e-6)) throw std::runtime_error("planTrajectory: base pitch too close to +-90 deg for roll-pitch-yaw");
+  Mat3 E;
+  E << 1.0, 0.0, -sp, 0.0, cr, sr * cp, 0.0, -sr, cr * cp;
+  return E.partialPivLu().solve(w_IB_B);
+}
+
+}  // namespace
+
+JointTrajectory planTrajectory(const Model& model, const CapturePlan& plan) {
+  if (!plan.trajectory) throw std::invalid_argument("planTrajectory: the plan has no trajectory");
+  const TrajectorySamples& s = plan.plan_samples;
+  const int n = static_cast<int>(s.time.size());
+  JointTrajectory trajectory;
+  trajectory.names = controlCoordinateNames(model);
+  trajectory.time = s.time;
+  const int coordinates = 3 + model.nj;
+  trajectory.position.resize(n, coordinates);
+  trajectory.rate.resize(n, coordinates);
+  trajectory.acceleration.resize(n, coordinates);
+  const Vec3 rpy0 = rollPitchYawFromRotation(plan.R_IB0);
+  for (int k = 0; k < n; ++k) {
+    if (plan.base_mode == BaseMode::Free) {
+      const Vec3 rpy = rollPitchYawFromRotation(s.R_IB_free[k]);
+      trajectory.position.row(k).head<3>() = rpy.transpose();
+      trajectory.rate.row(k).head<3>() = rollPitchYawRates(rpy, s.w_IB_B_free[k]).transpose();
+    } else {
+      trajectory.position.row(k).head<3>() = rpy0.transpose();
+      trajectory.rate.row(k).head<3>().setZero();
+    }
+    trajectory.position.row(k).tail(model.nj) = s.joints[k].transpose();
+    trajectory.rate.row(k).tail(model.nj) = s.joint_rates[k].transpose();
+    trajectory.acceleration.row(k).tail(model.nj) = s.joint_accelerations[k].transpose();
+  }
+  // Attitude accelerations by central differences of the attitude rates
+  // (zero at the ends, where the motion is at rest).
+  for (int k = 0; k < n; ++k) {
+    if (plan.base_mode == BaseMode::Held || k == 0 || k == n - 1) {
+      trajectory.acceleration.row(k).head<3>().setZero();
+      continue;
+    }
+    trajectory.acceleration.row(k).head<3>() =
+        (trajectory.rate.row(k + 1).head<3>() - trajectory.rate.row(k - 1).head<3>()) / (s.time[k + 1] - s.time[k - 1]);
+  }
+  return trajectory;
+}
+
+}  // namespace srw

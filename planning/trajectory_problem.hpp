@@ -1,0 +1,217 @@
+#pragma once
+/// @file
+/// The trajectory-optimisation problem of the capture (solved by Ipopt in
+/// trajectory_optimizer.hpp), as a plain differentiable problem
+///   minimise f(x) = sum of cost terms   s.t.  g_l <= g(x) <= g_u,  x_l <= x <= x_u,
+/// so that one generic finite-difference check (checkDerivatives) covers
+/// every cost and constraint term, Crocoddyl-style.
+///
+/// Transcription. The joint trajectory is a clamped uniform cubic B-spline
+/// (joint_path.hpp) of n control points over a fixed duration T; the joints
+/// are fully actuated, so the spline itself is the motion (no dynamic
+/// defects to close) and torques follow from inverse dynamics. Variables x:
+/// the interior control points P_3..P_{n-4} and the goal configuration
+/// q_goal = P_{n-3} = P_{n-2} = P_{n-1}; P_0 = P_1 = P_2 = the start. So the
+/// motion starts and ends at rest with zero acceleration by construction
+/// (the tool's zero final velocity), and the convex-hull property turns the
+/// joint position bounds into bounds on x and the rate bounds into linear
+/// constraints on control-point differences (sufficient for the whole curve).
+/// Torque limits are met afterwards by time scaling: without gravity every
+/// torque of a motion slowed by s scales by 1/s^2 exactly (the joint path,
+/// hence clearance and drift, unchanged); see trajectory_optimizer.hpp.
+///
+/// Samples. A uniform grid s_j = j T / N, N = m (n - 3) (m sub-samples per
+/// knot interval): clearance, tool and approach constraints at grid points,
+/// the base's angular velocity at sub-interval midpoints.
+///
+/// Base. Position from the fixed system centre of mass (base_motion.hpp)
+/// in both modes. Attitude:
+/// - held: the start attitude R_0 throughout;
+/// - free: R(s_j) = R_0 Exp(phi_j), with the drift phi_j (j = 1..N) further
+///   variables (phi_0 = 0) tied by defect constraints, multiple-shooting
+///   style,
+///     phi_{j+1} = Log(Exp(phi_j) Exp(w_j h)),  w_j = -G(q) q_dot
+///   at the midpoint of [s_j, s_{j+1}], h = T / N (the momentum relation,
+///   integrated by the exponential midpoint rule). So every term that
+///   depends on the base pose at s_j depends on phi_j and the local control
+///   points only, and the Jacobian stays banded.
+///
+/// Cost terms (each normalised by its value at the initial guess, floored):
+/// - smoothness: integral of |q_ddot|^2 (exact quadratic form);
+/// - free: final drift |Log D_N|^2 / drift_scale^2 and the base rate
+///   integral of |w|^2 (disturbance along the way);
+/// - held: the integral of |T_B|^2 with T_B = dL/dt, L = A(q) q_dot (the base
+///   torque holding needs), by differences of L between grid points.
+/// Constraint terms:
+/// - drift (free): the defects above;
+/// - clearance: per grid point and category (arm-arm, arm-self, arm-base,
+///   arm-world, base-world: categories with pairs), the minimum signed
+///   distance >= margin (after the pre-grasp the grasp model, which lets each
+///   tool touch the target); gradient from the witness points
+///   (collision/clearance.hpp) plus the base's motion;
+/// - grasp: every tool at its grasp frame at T (position and rotation
+///   vector, equalities);
+/// - pre-grasp: every tool at its pre-grasp frame at the pre-grasp time;
+/// - approach: between them, each tool within a tolerance of the approach
+///   line (two lateral components) and of the grasp orientation;
+/// - rates: the derivative's control points 3 (P_{i+1} - P_i) / (k_{i+4} -
+///   k_{i+1}) within the rate limits (linear; k the knots).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "collision/clearance.hpp"
+#include "planning/base_motion.hpp"
+#include "planning/inverse_kinematics.hpp"
+#include "planning/joint_path.hpp"
+
+namespace srw {
+
+enum class BaseMode { Free, Held };
+const char* baseModeName(BaseMode mode);  ///< "free", "held"
+
+/// One arm's goal: its grasp and pre-grasp frames (tool frame, in I).
+struct ArmGoal {
+  int arm = -1;
+  Eigen::Isometry3d X_IG = Eigen::Isometry3d::Identity();    ///< grasp
+  Eigen::Isometry3d X_IPre = Eigen::Isometry3d::Identity();  ///< pre-grasp
+};
+
+struct TrajectoryProblemSettings {
+  BaseMode base_mode = BaseMode::Free;
+  double duration = 10.0;      ///< T [s]
+  int control_points = 20;     ///< n >= 8
+  int approach_intervals = 3;  ///< knot intervals after the pre-grasp (>= 1)
+  int subsamples = 4;          ///< m: grid points per knot interval
+  double margin = 0.02;        ///< [m]
+  double approach_tolerance = 0.002;        ///< lateral [m]
+  double approach_angle_tolerance = 0.005;  ///< per rotation-vector component [rad]
+  double drift_scale = 1e-3;   ///< [rad]
+  double weight_drift = 1.0;
+  double weight_base_rate = 1.0;
+  double weight_base_torque = 1.0;
+  double weight_smoothness = 1.0;
+  double finite_difference_step = 1e-6;  ///< [rad], for the momentum terms
+};
+
+/// Everything fixed about one capture's optimisation.
+struct TrajectoryProblemData {
+  const Model* model = nullptr;
+  const CollisionModel* collision = nullptr;        ///< every pair checked
+  const CollisionModel* grasp_collision = nullptr;  ///< tools may touch the target (after the pre-grasp)
+  Mat3 R_IB0 = Mat3::Identity();  ///< start attitude
+  Vec3 c_I = Vec3::Zero();        ///< system centre of mass
+  VecX start_joints;
+  std::vector<ArmGoal> goals;
+  JointBounds bounds;
+  VecX rate_limit;                ///< [rad/s], per joint
+};
+
+/// Values (and optionally derivatives) of the problem at x.
+struct ProblemEvaluation {
+  double cost = 0.0;
+  VecX cost_terms;        ///< per cost term (sums to cost)
+  VecX g;                 ///< constraints
+  VecX cost_gradient;     ///< df/dx
+  MatX cost_term_gradients;  ///< rows: per cost term
+  MatX jacobian;          ///< dg/dx (dense; structure in rowColumns)
+};
+
+/// A differentiable NLP with named terms (what checkDerivatives needs).
+class DifferentiableProblem {
+ public:
+  struct Term {
+    std::string name;
+    bool cost = false;  ///< a cost term (index `index` of cost_terms) or a block of constraint rows
+    int index = 0;      ///< cost term index, or first constraint row
+    int rows = 1;       ///< constraint rows (1 for costs)
+  };
+  virtual ~DifferentiableProblem() = default;
+  virtual int variableCount() const = 0;
+  virtual int constraintCount() const = 0;
+  virtual const std::vector<Term>& terms() const = 0;
+  virtual void evaluate(const VecX& x, ProblemEvaluation& out, bool derivatives) = 0;
+  /// Columns that may be non-zero in each constraint row (the Jacobian's structure).
+  virtual const std::vector<std::vector<int>>& rowColumns() const = 0;
+};
+
+/// Central finite differences of every term against its derivatives.
+struct DerivativeCheck {
+  struct TermError {
+    std::string name;
+    double max_abs_error = 0.0;  ///< max |analytic - numeric|
+    double scale = 0.0;          ///< max |numeric| of the term (for a relative figure)
+    int row = -1, column = -1;   ///< where the largest error is
+    bool outside_structure = false;  ///< a numeric non-zero outside rowColumns
+  };
+  std::vector<TermError> terms;
+  double worst_relative = 0.0;  ///< max over terms of error / max(scale, 1e-8)
+};
+DerivativeCheck checkDerivatives(DifferentiableProblem& problem, const VecX& x, double step = 1e-6);
+
+class TrajectoryProblem : public DifferentiableProblem {
+ public:
+  TrajectoryProblem(TrajectoryProblemData data, TrajectoryProblemSettings settings);
+  ~TrajectoryProblem() override;
+
+  int variableCount() const override { return nx_; }
+  int constraintCount() const override { return ng_; }
+  const std::vector<Term>& terms() const override { return terms_; }
+  void evaluate(const VecX& x, ProblemEvaluation& out, bool derivatives) override;
+  const std::vector<std::vector<int>>& rowColumns() const override { return row_columns_; }
+
+  const VecX& variableLower() const { return x_lower_; }
+  const VecX& variableUpper() const { return x_upper_; }
+  const VecX& constraintLower() const { return g_lower_; }
+  const VecX& constraintUpper() const { return g_upper_; }
+
+  /// Least-squares fit of the spline to a reference path over [0, T] whose
+  /// pre-grasp falls at preGraspTime(); q_goal = reference(T); the drift
+  /// variables integrated from it (zero defects).
+  VecX initialGuess(const JointPath& reference);
+  /// x with its drift variables re-integrated from its control points.
+  VecX withConsistentDrift(const VecX& x);
+  /// Sets the normalisation of the cost terms from their values at x.
+  void normaliseCosts(const VecX& x);
+  /// Lowers each clearance row's bound (the margin) to its value at x where
+  /// x is closer, but never below `floor`: a start, pre-grasp or grasp
+  /// posture just inside the margin's allowance stays feasible, and nothing
+  /// may come closer than `floor`.
+  void relaxClearanceBounds(const VecX& x, double floor);
+
+  MatX controlPoints(const VecX& x) const;
+  CubicBSplinePath path(const VecX& x) const;
+  double preGraspTime() const;
+  double duration() const { return settings_.duration; }
+  const TrajectoryProblemSettings& settings() const { return settings_; }
+  const TrajectoryProblemData& data() const { return data_; }
+
+  /// Base attitude (R_IB) at the grid points for x (free: integrated drift;
+  /// held: R_0), and the grid times.
+  std::vector<Mat3> baseAttitudes(const VecX& x);
+  std::vector<double> gridTimes() const;
+
+ private:
+  struct Workspace;
+  void buildStructure();
+  double rateCoefficient(int i) const;
+  double termWeight(const std::string& name) const;
+
+  TrajectoryProblemData data_;
+  TrajectoryProblemSettings settings_;
+  int n_ = 0, nj_ = 0, nx_ = 0, ng_ = 0, grid_ = 0, pre_index_ = 0;
+  std::vector<Term> terms_;
+  std::vector<std::vector<int>> row_columns_;
+  VecX x_lower_, x_upper_, g_lower_, g_upper_;
+  MatX smoothness_;  ///< n x n: integral of B_a'' B_b''
+  std::vector<PairCategory> categories_;  ///< checked categories (with pairs)
+  VecX cost_scale_;
+  std::unique_ptr<Workspace> work_;
+  // Row layout.
+  int rows_drift_ = 0, rows_clearance_ = 0, rows_grasp_ = 0, rows_pre_ = 0, rows_approach_ = 0, rows_rate_ = 0;
+  int first_drift_ = 0, first_clearance_ = 0, first_grasp_ = 0, first_pre_ = 0, first_approach_ = 0, first_rate_ = 0;
+  int first_phi_ = 0;  ///< first drift variable (free base)
+};
+
+}  // namespace srw

@@ -1,0 +1,8 @@
+# handles: empty
+format: srw-target/1
+name: target
+pose: {position: [3.4, 0.0, 0.0], attitude_rpy_deg: [0, 0, 0]}
+box: {size: [1.0, 1.0, 1.0]}
+mass: 800
+inertia: {about: com, diagonal: [133.3, 133.3, 133.3]}
+handles: []
