@@ -26,6 +26,9 @@ echo "== capture planning: the reference target, free base (OMPL + Ipopt), then 
 "$bin/srplan" data/targets/capture_reference.yaml --robot data/robots/he2013.yaml \
   --start data/states/paper_initial.yaml --output "$out/capture"
 "$bin/srexec" "$out/capture/execute.yaml" --output "$out/capture_run"
+echo "-- the executed motion (base moving as simulated), checked continuously at the plan's 0.02 m margin"
+"$bin/srclear" data/robots/he2013.yaml --trajectory "$out/capture_run/history.csv" \
+  --target data/targets/capture_reference.yaml --margin 0.02
 
 echo
 echo "== arm-arm clearance of the paper's initial posture, reference target present"

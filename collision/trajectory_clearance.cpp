@@ -64,6 +64,7 @@ ConfigurationSamples loadTrajectoryCsv(const Model& model, const std::string& fi
   for (int i = 0; i < 3; ++i) {
     known[std::string("p_") + axes[i]] = {Kind::Position, i};
     known[std::string("base_") + axes[i]] = {Kind::Position, i};
+    known[std::string("base_position_") + axes[i]] = {Kind::Position, i};  // srexec's history.csv
   }
   const char* angles[3] = {"roll", "pitch", "yaw"};
   for (int i = 0; i < 3; ++i) {
