@@ -20,6 +20,7 @@
 #include "core/kinematics.hpp"
 #include "core/robot_file.hpp"
 #include "core/state_file.hpp"
+#include "tests/support/run_command.hpp"
 
 namespace srw {
 namespace {
@@ -32,23 +33,8 @@ const std::string kReferenceRobot = SRW_DATA_DIR "/robots/he2013.yaml";
 const std::string kPaperInitial = SRW_DATA_DIR "/states/paper_initial.yaml";
 const std::string kMovingState = SRW_TEST_DATA_DIR "/states/moving.yaml";
 
-std::string quoted(const std::string& argument) {
-  std::string out = "'";
-  for (char c : argument) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing::readFile;
+using RunResult = testing::CommandResult;
 
 class SrmodelCli : public ::testing::Test {
  protected:
@@ -66,18 +52,7 @@ class SrmodelCli : public ::testing::Test {
   }
 
   RunResult run(const std::vector<std::string>& arguments) const {
-    std::string command = quoted(kSrmodel);
-    for (const std::string& argument : arguments) command += " " + quoted(argument);
-    const fs::path out = directory_ / "stdout.txt", err = directory_ / "stderr.txt";
-    command += " > " + quoted(out.string()) + " 2> " + quoted(err.string());
-    const int status = std::system(command.c_str());
-    RunResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = readFile(out);
-    result.err = readFile(err);
-    fs::remove(out);
-    fs::remove(err);
-    return result;
+    return testing::runCommand(kSrmodel, arguments, directory_);
   }
 
   std::string path(const std::string& name) const { return (directory_ / name).string(); }

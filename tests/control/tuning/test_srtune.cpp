@@ -17,6 +17,7 @@
 
 #include "control/execution_report.hpp"
 #include "control/scenario.hpp"
+#include "tests/support/run_command.hpp"
 
 namespace srw {
 namespace {
@@ -28,23 +29,8 @@ const std::string kSrtune = SRW_APPS_DIR "/srtune";
 const std::string kSrexec = SRW_APPS_DIR "/srexec";
 const std::string kPaper = SRW_DATA_DIR "/scenarios/paper.yaml";
 
-std::string quoted(const std::string& argument) {
-  std::string out = "'";
-  for (char c : argument) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing::readFile;
+using RunResult = testing::CommandResult;
 
 class SrtuneCli : public ::testing::Test {
  protected:
@@ -58,16 +44,7 @@ class SrtuneCli : public ::testing::Test {
   void TearDown() override { fs::remove_all(directory_); }
 
   RunResult run(const std::string& program, const std::vector<std::string>& arguments) {
-    std::string command = quoted(program);
-    for (const std::string& a : arguments) command += " " + quoted(a);
-    const fs::path out = directory_ / "stdout.txt", err = directory_ / "stderr.txt";
-    command += " > " + quoted(out.string()) + " 2> " + quoted(err.string());
-    const int status = std::system(command.c_str());
-    RunResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = readFile(out);
-    result.err = readFile(err);
-    return result;
+    return testing::runCommand(program, arguments, directory_);
   }
 
   std::string write(const std::string& name, const std::string& text) {
