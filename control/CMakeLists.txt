@@ -6,6 +6,7 @@ add_library(srw_control
   control_model.cpp
   tracking_law.cpp
   reference.cpp
+  command_shaping.cpp
   simulation.cpp
   scenario.cpp
   execution_report.cpp

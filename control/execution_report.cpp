@@ -179,6 +179,9 @@ std::string summaryJson(const Model& model, const Scenario& scenario, const Simu
         {"reference", scenario.reference.isTrajectory() ? "trajectory" : "setpoint"},
         {"K", matrixJson(controller.gains.K)},
         {"Lambda", matrixJson(controller.gains.Lambda)},
+        {"shaping", controller.shaping.enabled ? json{{"torque_fraction", controller.shaping.torque_fraction},
+                                                      {"intervals", controller.shaping.intervals}}
+                                               : json("none")},
         {"settling_band_rad", scenario.analysis.settling_band},
         {"precision_rad", scenario.analysis.precision},
         {"sign_change_deadband_Nm", scenario.analysis.sign_change_deadband}}},
@@ -189,6 +192,8 @@ std::string summaryJson(const Model& model, const Scenario& scenario, const Simu
       {"max_final_joint_error_rad", number(result.max_final_joint_error)},
       {"settling_time_s", number(result.settling_time)},
       {"precision_reached_s", number(result.precision_time)},
+      {"command_duration_s", number(result.command_duration)},
+      {"command_peak_torque_fraction", number(result.command_peak_torque_fraction)},
       {"limits_respected", result.limits_respected},
       {"peak_base_torque_Nm", peak_base},
       {"peak_joint_torque_Nm", peak_joint},

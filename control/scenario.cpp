@@ -159,16 +159,36 @@ TrackingGains readGains(const Model& model, const YamlField& map) {
   return gains;
 }
 
-TrackingGains loadGainsFile(const Model& model, const std::string& file_name) {
+CommandShaping readCommandShaping(const YamlField& field) {
+  CommandShaping shaping;
+  if (isWord(field, "none")) return shaping;
+  field.allowOnly({"torque_fraction", "intervals"});
+  shaping.enabled = true;
+  if (auto fraction = field.optional("torque_fraction")) {
+    shaping.torque_fraction = fraction->positiveNumber();
+    if (shaping.torque_fraction > 1.0) fraction->fail("must be in (0, 1] (a share of each torque limit)");
+  }
+  if (auto intervals = field.optional("intervals")) {
+    shaping.intervals = intervals->integer();
+    if (shaping.intervals < 2) intervals->fail("must be at least 2");
+  }
+  return shaping;
+}
+
+GainsFile loadGainsFile(const Model& model, const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
-  root.allowOnly({"format", "K", "Lambda"});
+  root.allowOnly({"format", "K", "Lambda", "shaping"});
   if (auto format = root.optional("format"))
     if (format->string() != "srw-gains/1")
       format->fail("unsupported format '" + format->string() + "' (expected srw-gains/1)");
-  return readGains(model, root);
+  GainsFile file;
+  file.gains = readGains(model, root);
+  if (auto shaping = root.optional("shaping")) file.shaping = readCommandShaping(*shaping);
+  return file;
 }
 
-std::string formatGainsYaml(const Model& model, const TrackingGains& gains) {
+std::string formatGainsYaml(const Model& model, const TrackingGains& gains,
+                            const std::optional<CommandShaping>& shaping) {
   validateGains(gains, 3 + model.nj);
   const std::vector<std::string> names = controlCoordinateNames(model);
   std::string out = "# Gains of the tracking law Tc = Mc (K e_dot + Lambda s + Theta_d_dd), s = e_dot + K e [1/s].\n";
@@ -200,6 +220,14 @@ std::string formatGainsYaml(const Model& model, const TrackingGains& gains) {
   };
   matrix("K", gains.K);
   matrix("Lambda", gains.Lambda);
+  if (shaping) {
+    if (!shaping->enabled) {
+      out += "shaping: none\n";
+    } else {
+      std::snprintf(buffer, sizeof buffer, "%.17g", shaping->torque_fraction);
+      out += std::string("shaping: {torque_fraction: ") + buffer + ", intervals: " + std::to_string(shaping->intervals) + "}\n";
+    }
+  }
   return out;
 }
 
@@ -244,16 +272,22 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
 
   const YamlField controller = root["controller"];
   controller.allowOnly({"gains", "control_model", "base_attitude", "period", "model_update_interval",
-                        "torque_limits", "torque_rate_limits"});
+                        "torque_limits", "torque_rate_limits", "shaping"});
   ControllerSettings& control = scenario.controller;
   const YamlField gains = controller["gains"];
   if (gains.has("file")) {
     gains.allowOnly({"file"});
-    control.gains = loadGainsFile(model, resolvePath(file_name, gains["file"].string()));
+    const GainsFile file = loadGainsFile(model, resolvePath(file_name, gains["file"].string()));
+    control.gains = file.gains;
+    if (file.shaping) {
+      if (auto own = controller.optional("shaping")) own->fail("also given by the gains file " + gains["file"].string());
+      control.shaping = *file.shaping;
+    }
   } else {
     gains.allowOnly({"K", "Lambda"});
     control.gains = readGains(model, gains);
   }
+  if (auto shaping = controller.optional("shaping")) control.shaping = readCommandShaping(*shaping);
   control.model_kind = ControlModelKind::Paper;
   if (auto kind = controller.optional("control_model"))
     control.model_kind =

@@ -26,6 +26,8 @@
 ///         base: [100, 100, 100]            # [N m] about the base axes; 0 = no actuator
 ///         joints: 50                       # [N m] number | robot | {all_arms: [..]} | [[arm 1..], ..]
 ///       torque_rate_limits: none           # optional, same form as torque_limits [N m/s]
+///       shaping: none                      # or {torque_fraction: 0.8, intervals: 200}: track the
+///                                          # limits' time-optimal command to the set-point (command_shaping.hpp)
 ///     simulation:
 ///       duration: 40                       # [s]
 ///       plant: full                        # or control_model
@@ -38,10 +40,16 @@
 ///       precision: 1e-9                    # [rad]
 ///       sign_change_deadband: 1e-6         # [N m]
 ///
+/// A gains file (`srw-gains/1`) holds `K`, optional `Lambda` and optional
+/// `shaping` (the command shaping tuned with the gains, same form as in a
+/// scenario); a scenario that reads a gains file with `shaping` must not
+/// give its own.
+///
 /// A gain matrix (K, Lambda) is one of: a number (times identity);
 /// `{diagonal: [3 + nj values]}`; `{base: number | [3], joints: number |
 /// [[arm 1 ...], ...] | {all_arms: [per joint]}}` (a diagonal);
 /// `{matrix: [[...], ...]}` (full, symmetric positive definite).
+#include <optional>
 #include <string>
 
 #include "control/simulation.hpp"
@@ -66,11 +74,23 @@ MatX readGainMatrix(const Model& model, const YamlField& field);
 /// or a gains file's root).
 TrackingGains readGains(const Model& model, const YamlField& map);
 
-/// Loads a gains file (`format: srw-gains/1`, keys K and Lambda).
-TrackingGains loadGainsFile(const Model& model, const std::string& file_name);
+/// Reads a `shaping` entry: `none` or `{torque_fraction: f, intervals: N}`
+/// (both optional; f in (0, 1], N >= 2).
+CommandShaping readCommandShaping(const YamlField& field);
+
+/// What a gains file holds.
+struct GainsFile {
+  TrackingGains gains;
+  std::optional<CommandShaping> shaping;  ///< when the file has `shaping`
+};
+
+/// Loads a gains file (`format: srw-gains/1`, keys K, Lambda, shaping).
+GainsFile loadGainsFile(const Model& model, const std::string& file_name);
 
 /// The text of a gains file (diagonal gains written as `diagonal`, others
-/// as `matrix`), with the coordinate names in a comment.
-std::string formatGainsYaml(const Model& model, const TrackingGains& gains);
+/// as `matrix`), with the coordinate names in a comment; `shaping` is
+/// written when given.
+std::string formatGainsYaml(const Model& model, const TrackingGains& gains,
+                            const std::optional<CommandShaping>& shaping = std::nullopt);
 
 }  // namespace srw

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "control/control_coordinates.hpp"
 #include "core/dynamics.hpp"
@@ -122,10 +123,20 @@ class ClosedLoop {
   // previous_applied_ at most by the rate bound over dt (dt = 0: none).
   void command(double t, double dt) {
     scenario_.reference.evaluate(t, reference_, reference_scratch_);
+    if (shaped_) {
+      objective_ = reference_.position;
+      shaped_->evaluate(t, reference_);
+    }
     reference_position_ = reference_.position;
     if (scenario_.controller.attitude_control) {
       evaluateTrackingLaw(scenario_.controller.gains, Mc_, theta_, theta_dot_, reference_, law_);
       error_ = law_.error;
+      if (shaped_) {
+        // Reported from the set-point: the manoeuvre is done when Theta is
+        // there, not when it follows the command.
+        for (int i = 0; i < 3; ++i) error_[i] = wrappedAngleDifference(objective_[i], theta_[i]);
+        error_.tail(model_.nj) = objective_.tail(model_.nj) - theta_.tail(model_.nj);
+      }
     } else {
       // Attitude errors hidden from the law (it cannot act on them), reported.
       for (int i = 0; i < 3; ++i) error_[i] = wrappedAngleDifference(reference_.position[i], theta_[i]);
@@ -180,6 +191,8 @@ class ClosedLoop {
   Eigen::LLT<MatX> Mc_factor_;
   TrackingReference reference_, reference_scratch_;
   TrackingLawOutput law_;
+  std::optional<ShapedCommand> shaped_;  // the command the law tracks, when shaping is on
+  VecX objective_;           // the scenario's reference, with shaping
   VecX reference_position_;  // Theta_d
   VecX error_;  // e = Theta_d - Theta, as reported (the law's own, or with the attitude when it is free)
   VecX theta_, theta_dot_, commanded_, applied_, previous_applied_, Tc_applied_, Q_;
@@ -249,6 +262,18 @@ void validateScenario(const Model& model, const Scenario& scenario) {
   if (!(controller.model_update_interval > 0.0) || !isMultiple(controller.model_update_interval, interval) ||
       controller.model_update_interval < interval * (1.0 - 1e-9))
     throw ScenarioError("controller.model_update_interval", "must be a positive whole number of control periods");
+  const CommandShaping& shaping = controller.shaping;
+  if (shaping.enabled) {
+    if (scenario.reference.isTrajectory())
+      throw ScenarioError("controller.shaping", "shapes a set-point; the reference is a trajectory");
+    if (!controller.attitude_control)
+      throw ScenarioError("controller.shaping", "needs a controlled base attitude (base_attitude: controlled)");
+    if (!(shaping.torque_fraction > 0.0 && shaping.torque_fraction <= 1.0))
+      throw ScenarioError("controller.shaping.torque_fraction", "must be in (0, 1]");
+    if (shaping.intervals < 2) throw ScenarioError("controller.shaping.intervals", "must be at least 2");
+    if (!limits.hasTorqueLimits())
+      throw ScenarioError("controller.shaping", "needs torque limits (it shapes the command to them)");
+  }
   const AnalysisSettings& analysis = scenario.analysis;
   if (!(analysis.settling_band > 0.0)) throw ScenarioError("analysis.settling_band", "must be positive");
   if (!(analysis.precision > 0.0)) throw ScenarioError("analysis.precision", "must be positive");
@@ -301,6 +326,15 @@ SimulationResult simulate(const Model& model, const Scenario& scenario, const Ru
   long k = 0;
   double t = 0.0;
   try {
+    if (scenario.controller.shaping.enabled) {
+      loop.measure(y);
+      TrackingReference target, scratch;
+      scenario.reference.evaluate(0.0, target, scratch);
+      loop.shaped_ = ShapedCommand::build(model, loop.data_, scenario.controller.model_kind, loop.theta_,
+                                          target.position, limits, scenario.controller.shaping);
+      result.command_duration = loop.shaped_->duration();
+      result.command_peak_torque_fraction = loop.shaped_->peakTorqueFraction();
+    }
     for (k = 0; k <= steps; ++k) {
       t = static_cast<double>(k) * interval;
       loop.measure(y);

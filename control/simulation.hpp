@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "control/command_shaping.hpp"
 #include "control/control_model.hpp"
 #include "control/reference.hpp"
 #include "control/tracking_law.hpp"
@@ -61,6 +62,11 @@ struct ControllerSettings {
   /// ControlModelKind::ZeroLinearMomentum this is the generalised inertia
   /// matrix of a free-floating robot. Attitude errors are still reported.
   bool attitude_control = true;
+  /// Shape a set-point into a rest-to-rest command the torque limits can
+  /// follow (command_shaping.hpp); the law then tracks the command, and the
+  /// errors, settling and precision are still measured from the set-point.
+  /// Needs a set-point reference and a controlled attitude.
+  CommandShaping shaping;
 };
 
 struct SimulationSettings {
@@ -121,8 +127,8 @@ struct RunOptions {
 struct HistorySample {
   double time = 0.0;
   VecX theta, theta_dot;     ///< control coordinates and rates
-  VecX reference;            ///< Theta_d
-  VecX error;                ///< e = Theta_d - Theta
+  VecX reference;            ///< Theta_d, what the law tracks (the shaped command when shaping is on)
+  VecX error;                ///< the scenario's reference (set-point or trajectory) minus Theta
   VecX commanded, applied;   ///< actuator torques [T_B; tau] before and after the limits
   double V = 0.0;            ///< 1/2 s^T K s
   Vec3 linear_momentum = Vec3::Constant(kNotANumber);   ///< [kg m/s], I (full plant only)
@@ -187,6 +193,10 @@ struct SimulationResult {
   double angular_momentum_drift = kNotANumber;     ///< max |L(t) - L(0) - J(t)| [kg m^2/s]
   Vec3 linear_momentum_initial = Vec3::Constant(kNotANumber), angular_momentum_initial = Vec3::Constant(kNotANumber);
   Vec3 angular_momentum_final = Vec3::Constant(kNotANumber);
+
+  // Command shaping (NaN when off).
+  double command_duration = kNotANumber;             ///< [s] of the shaped command
+  double command_peak_torque_fraction = kNotANumber; ///< its feed-forward's peak share of the limits
 
   double wall_time = 0.0;          ///< [s]
   double real_time_factor = 0.0;   ///< simulated / wall

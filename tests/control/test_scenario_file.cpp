@@ -58,7 +58,7 @@ TEST(ScenarioFile, GainsFileRoundTrips) {
   const testing::TemporaryDirectory scratch("srw_gains_test");
   const std::string file = scratch.file("gains.yaml");
   std::ofstream(file) << formatGainsYaml(model, gains);
-  const TrackingGains read = loadGainsFile(model, file);
+  const TrackingGains read = loadGainsFile(model, file).gains;
   EXPECT_EQ(read.K, gains.K);
   EXPECT_EQ(read.Lambda, gains.Lambda);
   // Full matrices too.
@@ -66,8 +66,31 @@ TEST(ScenarioFile, GainsFileRoundTrips) {
   gains.K(0, 1) = gains.K(1, 0) = 0.1;
   gains.Lambda = gains.K;
   std::ofstream(file) << formatGainsYaml(model, gains);
-  EXPECT_EQ(loadGainsFile(model, file).K, gains.K);
+  EXPECT_EQ(loadGainsFile(model, file).gains.K, gains.K);
+  EXPECT_FALSE(loadGainsFile(model, file).shaping.has_value());
+  // With the command shaping tuned alongside.
+  CommandShaping shaping;
+  shaping.enabled = true;
+  shaping.torque_fraction = 0.1 + 1.0 / 3.0;
+  shaping.intervals = 77;
+  std::ofstream(file) << formatGainsYaml(model, gains, shaping);
+  const GainsFile shaped = loadGainsFile(model, file);
+  ASSERT_TRUE(shaped.shaping.has_value());
+  EXPECT_TRUE(shaped.shaping->enabled);
+  EXPECT_EQ(shaped.shaping->torque_fraction, shaping.torque_fraction);
+  EXPECT_EQ(shaped.shaping->intervals, 77);
   std::filesystem::remove(file);
+}
+
+TEST(ScenarioFile, AGainsFileWithShapingSwitchesShapingOn) {
+  const std::string file = kData + "gains_file_with_shaping.yaml";
+  const LoadedScenario loaded = loadScenarioFile(file);
+  const CommandShaping& shaping = loaded.scenario.controller.shaping;
+  EXPECT_TRUE(shaping.enabled);
+  EXPECT_EQ(shaping.torque_fraction, 0.7);
+  EXPECT_EQ(shaping.intervals, 50);
+  EXPECT_EQ(loaded.scenario.controller.gains.Lambda, 3.0 * MatX::Identity(24, 24));
+  EXPECT_FALSE(loadScenarioFile(SRW_DATA_DIR "/scenarios/paper.yaml").scenario.controller.shaping.enabled);
 }
 
 struct BadScenario {
@@ -86,6 +109,10 @@ const BadScenario kBadScenarios[] = {
     {"bad_gains_not_positive.yaml", "controller.gains.K", "positive"},
     {"bad_trajectory_non_monotonic_time.yaml", "line 5, column 'time'", "strictly increasing", "non_monotonic_time.csv"},
     {"bad_trajectory_wrong_column_count.yaml", "line 4", "fields", "wrong_column_count.csv"},
+    {"bad_shaping_fraction.yaml", "controller.shaping.torque_fraction", "(0, 1]"},
+    {"bad_shaping_trajectory.yaml", "controller.shaping", "trajectory"},
+    {"bad_shaping_twice.yaml", "controller.shaping", "also given by the gains file"},
+    {"bad_shaping_free_base.yaml", "controller.shaping", "controlled base attitude"},
 };
 
 TEST(ScenarioFile, RejectsBadScenariosNamingFileAndField) {

@@ -135,13 +135,18 @@ TEST(PerAxisBound, NotAvailableForATrajectoryOrAMovingStart) {
 // along the path actually taken) for the base attitude (the angular momentum
 // balance: joint torques are internal), and that path's D is the straight
 // path's. Checked on the default gains' run and on the tuned gains' (faster,
-// closer to the bound), which both settle no sooner than the bound.
+// closer to the bound; with and without command shaping), which all settle
+// no sooner than the bound.
 class MomentumBalance : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MomentumBalance, TheBaseTorqueSuppliesTheMomentumDistanceOfTheActualPath) {
   const Model& model = paper().model;
   Scenario scenario = paper().scenario;
-  if (std::string(GetParam()) != "default") scenario.controller.gains = loadGainsFile(model, GetParam());
+  if (std::string(GetParam()) != "default") {
+    const GainsFile file = loadGainsFile(model, GetParam());
+    scenario.controller.gains = file.gains;
+    if (file.shaping) scenario.controller.shaping = *file.shaping;
+  }
   scenario.simulation.duration = 20.0;
   scenario.simulation.output_interval = scenario.controller.period;
   const SimulationResult run = simulate(model, scenario);
@@ -170,7 +175,8 @@ TEST_P(MomentumBalance, TheBaseTorqueSuppliesTheMomentumDistanceOfTheActualPath)
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperRuns, MomentumBalance,
-                         ::testing::Values("default", SRW_DATA_DIR "/tuning/paper_lambda_gains.yaml"));
+                         ::testing::Values("default", SRW_DATA_DIR "/tuning/paper_lambda_gains.yaml",
+                                           SRW_DATA_DIR "/tuning/paper_shaped_gains.yaml"));
 
 // A small robot (one 4-joint arm): the transcription converges quickly.
 LoadedScenario smallScenario() {

@@ -1,0 +1,246 @@
+// Command shaping (control/command_shaping.hpp): the shaped command is checked
+// from the outside, by evaluating it and recomputing its feed-forward torques
+// with the control mass matrix at the commanded configuration; a closed form
+// (a path along which Mc is constant); the 1/sqrt(f) time scaling; and the
+// closed loop, where the errors must be measured from the set-point.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/command_shaping.hpp"
+#include "control/control_coordinates.hpp"
+#include "control/control_model.hpp"
+#include "control/scenario.hpp"
+#include "control/simulation.hpp"
+
+namespace srw {
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+const LoadedScenario& paper() {
+  static const LoadedScenario loaded = loadScenarioFile(SRW_DATA_DIR "/scenarios/paper.yaml");
+  return loaded;
+}
+
+VecX startOf(const Scenario& scenario, const Model& model) {
+  VecX theta(3 + model.nj);
+  controlCoordinates(model, scenario.initial_state.q, theta);
+  return theta;
+}
+
+VecX targetOf(const Scenario& scenario) {
+  TrackingReference target, scratch;
+  scenario.reference.evaluate(0.0, target, scratch);
+  return target.position;
+}
+
+// max_i |A Mc(Theta_d) Theta_d_dd|_i / T_max,i at time t, computed here.
+double feedForwardFraction(const Model& model, Data& data, ControlModelKind kind, const ActuatorLimits& limits,
+                           const TrackingReference& command) {
+  const int n = 3 + model.nj;
+  VecX q(model.nq), u(model.nv), actuator(n);
+  plantStateFromControlState(model, command.position, VecX::Zero(n), Vec3::Zero(), Vec3::Zero(), q, u);
+  MatX Mc;
+  controlMassMatrix(model, data, q, kind, Mc);
+  const VecX Tc = Mc * command.acceleration;
+  actuatorTorquesFromControlTorque(command.position.head<3>(), Tc, actuator);
+  double fraction = 0.0;
+  for (int i = 0; i < n; ++i) fraction = std::max(fraction, std::abs(actuator[i]) / limits.torque[i]);
+  return fraction;
+}
+
+TEST(CommandShaping, TheFeedForwardStaysWithinTheFractionAndRidesIt) {
+  const Model& model = paper().model;
+  const Scenario& scenario = paper().scenario;
+  Data data(model);
+  CommandShaping shaping;
+  shaping.enabled = true;
+  shaping.torque_fraction = 0.8;
+  const VecX start = startOf(scenario, model), target = targetOf(scenario);
+  const ShapedCommand command = ShapedCommand::build(model, data, ControlModelKind::Paper, start, target,
+                                                     scenario.controller.limits, shaping);
+  ASSERT_GT(command.duration(), 1.0);
+  EXPECT_LE(command.peakTorqueFraction(), 0.8 * (1 + 1e-12));
+
+  TrackingReference at;
+  command.evaluate(0.0, at);
+  EXPECT_LT((at.position - start).norm(), 1e-15);
+  EXPECT_EQ(at.rate.norm(), 0.0);
+  command.evaluate(command.duration(), at);
+  EXPECT_LT((at.position - target).norm(), 1e-12);
+  EXPECT_EQ(at.rate.norm(), 0.0);
+
+  // Sampled off the grid: never above f (beyond the variation of Mc inside
+  // one interval), and at f almost all the time (a time-optimal command
+  // always has a binding actuator; only the switch interval is below).
+  const int samples = 997;
+  int riding = 0;
+  double worst = 0.0;
+  for (int k = 1; k < samples; ++k) {
+    command.evaluate(command.duration() * k / samples, at);
+    const double fraction = feedForwardFraction(model, data, ControlModelKind::Paper, scenario.controller.limits, at);
+    worst = std::max(worst, fraction);
+    if (fraction > 0.8 * 0.97) ++riding;
+  }
+  EXPECT_LE(worst, 0.8 * 1.01);
+  EXPECT_GE(riding, static_cast<int>(0.97 * (samples - 1)));
+
+  // Position, rate and acceleration are consistent (central differences).
+  TrackingReference before, after;
+  const double h = 1e-6;
+  for (double t : {0.3, 1.7, 0.61 * command.duration(), command.duration() - 0.2}) {
+    command.evaluate(t, at);
+    command.evaluate(t - h, before);
+    command.evaluate(t + h, after);
+    EXPECT_LT(((after.position - before.position) / (2 * h) - at.rate).norm(), 1e-6 * (1 + at.rate.norm()));
+    EXPECT_LT(((after.rate - before.rate) / (2 * h) - at.acceleration).norm(), 1e-6 * (1 + at.acceleration.norm()));
+  }
+}
+
+// A yaw rotation of the base, arms still: Mc does not depend on yaw and E = I
+// at zero roll and pitch, so g = Mc e_yaw Delta is constant and the command is
+// the bang-bang of a double integrator: T = 2 / sqrt(a), a = min_i f T_i / |g_i|.
+TEST(CommandShaping, ConstantInertiaGivesTheBangBangClosedForm) {
+  const Model& model = paper().model;
+  const ActuatorLimits& limits = paper().scenario.controller.limits;
+  Data data(model);
+  const int n = 3 + model.nj;
+  VecX start = startOf(paper().scenario, model);
+  start.head<3>().setZero();
+  VecX target = start;
+  target[2] = 10 * kDegree;
+  VecX q(model.nq), u(model.nv);
+  plantStateFromControlState(model, start, VecX::Zero(n), Vec3::Zero(), Vec3::Zero(), q, u);
+  MatX Mc;
+  controlMassMatrix(model, data, q, ControlModelKind::ZeroLinearMomentum, Mc);
+  for (double f : {1.0, 0.5}) {
+    double a = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) a = std::min(a, f * limits.torque[i] / std::abs(Mc(i, 2) * target[2]));
+    CommandShaping shaping;
+    shaping.enabled = true;
+    shaping.torque_fraction = f;
+    shaping.intervals = 40;
+    const ShapedCommand command =
+        ShapedCommand::build(model, data, ControlModelKind::ZeroLinearMomentum, start, target, limits, shaping);
+    EXPECT_NEAR(command.duration(), 2.0 / std::sqrt(a), 1e-9 * command.duration()) << "f = " << f;
+    double sigma = 0, sigma_dot = 0, sigma_dd = 0;
+    command.pathParameter(0.25 * command.duration(), sigma, sigma_dot, sigma_dd);
+    EXPECT_NEAR(sigma_dd, a, 1e-9 * a);
+    command.pathParameter(0.75 * command.duration(), sigma, sigma_dot, sigma_dd);
+    EXPECT_NEAR(sigma_dd, -a, 1e-9 * a);
+    EXPECT_NEAR(sigma, 1.0 - 0.5 * a * std::pow(0.25 * command.duration(), 2), 1e-9);
+  }
+}
+
+TEST(CommandShaping, DurationScalesAsOneOverTheSquareRootOfTheFraction) {
+  const Model& model = paper().model;
+  const Scenario& scenario = paper().scenario;
+  Data data(model);
+  CommandShaping shaping;
+  shaping.enabled = true;
+  shaping.torque_fraction = 1.0;
+  const VecX start = startOf(scenario, model), target = targetOf(scenario);
+  const double full =
+      ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, scenario.controller.limits, shaping)
+          .duration();
+  shaping.torque_fraction = 0.25;
+  const double quarter =
+      ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, scenario.controller.limits, shaping)
+          .duration();
+  EXPECT_NEAR(quarter / full, 2.0, 1e-12);
+  // A finer grid changes the duration by little, and only upwards or downwards
+  // by the grid's sampling of Mc: the grid is a discretisation, not the answer.
+  shaping.torque_fraction = 1.0;
+  shaping.intervals = 800;
+  const double fine =
+      ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, scenario.controller.limits, shaping)
+          .duration();
+  EXPECT_NEAR(fine / full, 1.0, 5e-3);
+}
+
+TEST(CommandShaping, AStartOnTargetIsAnEmptyCommandAndBadSettingsThrow) {
+  const Model& model = paper().model;
+  const ActuatorLimits& limits = paper().scenario.controller.limits;
+  Data data(model);
+  const VecX target = targetOf(paper().scenario);
+  CommandShaping shaping;
+  shaping.enabled = true;
+  const ShapedCommand empty = ShapedCommand::build(model, data, ControlModelKind::Paper, target, target, limits, shaping);
+  EXPECT_EQ(empty.duration(), 0.0);
+  TrackingReference at;
+  empty.evaluate(1.0, at);
+  EXPECT_EQ(at.position, target);
+
+  const VecX start = startOf(paper().scenario, model);
+  for (double f : {0.0, -0.5, 1.5, std::nan("")}) {
+    shaping.torque_fraction = f;
+    EXPECT_THROW(ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, limits, shaping),
+                 std::invalid_argument) << f;
+  }
+  shaping.torque_fraction = 0.8;
+  shaping.intervals = 1;
+  EXPECT_THROW(ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, limits, shaping),
+               std::invalid_argument);
+  shaping.intervals = 200;
+  ActuatorLimits no_base = limits;
+  no_base.torque.head<3>().setZero();  // the attitude must move, but there is no base actuator
+  EXPECT_THROW(ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, no_base, shaping),
+               std::invalid_argument);
+  const ActuatorLimits unlimited = unlimitedActuators(3 + model.nj);
+  EXPECT_THROW(ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, unlimited, shaping),
+               std::invalid_argument);
+}
+
+// On the control model as plant the feed-forward is the plant's own inverse
+// dynamics (up to the 5 ms freeze of Mc), so with f < 1 nothing saturates,
+// the tracking error stays small, and the set-point is reached when the
+// command ends: the settling time (measured from the set-point) is the
+// command's duration.
+TEST(CommandShapingClosedLoop, OnTheControlModelTheManoeuvreEndsWithTheCommand) {
+  const Model& model = paper().model;
+  Scenario scenario = paper().scenario;
+  scenario.simulation.plant = PlantKind::ControlModel;
+  scenario.simulation.duration = 10.0;
+  scenario.controller.shaping.enabled = true;
+  scenario.controller.shaping.torque_fraction = 0.8;
+  scenario.controller.gains = uniformGains(3 + model.nj, 4.0, 4.0);
+  const SimulationResult result = simulate(model, scenario);
+  ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
+  ASSERT_TRUE(std::isfinite(result.command_duration));
+  EXPECT_EQ(result.saturated_fraction, 0.0);
+  EXPECT_TRUE(result.limits_respected);
+  EXPECT_LE(result.settling_time, result.command_duration + 0.05);
+  EXPECT_GE(result.settling_time, result.command_duration - 0.5);
+  double tracking = 0.0;
+  for (const HistorySample& sample : result.history)
+    tracking = std::max(tracking, (sample.reference - sample.theta).cwiseAbs().maxCoeff());
+  EXPECT_LT(tracking, 1e-3);
+
+  // Errors are reported from the set-point, not from the command: at t = 0
+  // the command is the start and the error is the whole manoeuvre.
+  const VecX start = startOf(scenario, model), target = targetOf(scenario);
+  const HistorySample& first = result.history.front();
+  EXPECT_LT((first.reference - start).norm(), 1e-15);
+  EXPECT_LT((first.error - (target - start)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(result.coordinates[4].initial_error, 155.24 * kDegree, 1e-12);
+}
+
+TEST(CommandShapingClosedLoop, ShapingNeedsASetPointAControlledBaseAndLimits) {
+  const Model& model = paper().model;
+  Scenario scenario = paper().scenario;
+  scenario.controller.shaping.enabled = true;
+  EXPECT_NO_THROW(validateScenario(model, scenario));
+  Scenario free_base = scenario;
+  free_base.controller.attitude_control = false;
+  EXPECT_THROW(validateScenario(model, free_base), ScenarioError);
+  Scenario unlimited = scenario;
+  unlimited.controller.limits = unlimitedActuators(3 + model.nj);
+  EXPECT_THROW(validateScenario(model, unlimited), ScenarioError);
+  Scenario fraction = scenario;
+  fraction.controller.shaping.torque_fraction = 1.2;
+  EXPECT_THROW(validateScenario(model, fraction), ScenarioError);
+}
+
+}  // namespace
+}  // namespace srw

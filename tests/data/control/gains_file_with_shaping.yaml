@@ -1,0 +1,18 @@
+# A valid scenario whose gains file carries the shaping; otherwise the paper scenario cut to 1 s.
+format: srw-scenario/1
+name: gains_file_with_shaping
+robot: ../../../data/robots/he2013.yaml
+initial_state:
+  base: {attitude_rpy_deg: [2, 3, 2]}
+  joints: {unit: deg, all_arms_positions: [-7.02, 155.24, -142.08, -13.15, -3.37, 0, 0]}
+reference:
+  setpoint:
+    base: {attitude_rpy_deg: [0, 0, 0]}
+    joints: {unit: deg, all_arms_positions: [0, 0, 0, 0, 0, 0, 0]}
+controller:
+  gains: {file: shaped_gains.yaml}
+  period: 0.005
+  torque_limits: {base: [100, 100, 100], joints: 50}
+simulation:
+  duration: 1
+  output_interval: 0.05
