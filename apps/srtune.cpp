@@ -110,9 +110,13 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
   if (tuned) {
     // The gains file srexec reads as `controller.gains: {file: gains.yaml}`,
     // and the executor's own outputs for the tuned run (nominal case).
-    writeFileAtomically(out.file("gains.yaml"), formatGainsYaml(model, result.tuned_gains));
+    // With the shaping tuned, its fraction belongs to the gains: the file carries it.
+    const std::optional<CommandShaping> shaping =
+        settings.tune_shaping ? std::optional<CommandShaping>(result.tuned_shaping) : std::nullopt;
+    writeFileAtomically(out.file("gains.yaml"), formatGainsYaml(model, result.tuned_gains, shaping));
     Scenario tuned_scenario = scenario;
     tuned_scenario.controller.gains = result.tuned_gains;
+    tuned_scenario.controller.shaping = result.tuned_shaping;
     const SimulationResult& run = result.tuned_runs.front();
     writeFileAtomically(out.file("history.csv"), historyCsv(model, run));
     writeFileAtomically(out.file("summary.json"), summaryJson(model, tuned_scenario, run));
@@ -133,6 +137,9 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
                 scenario.analysis.settling_band, result.initial_settling_time, result.tuned_settling_time,
                 result.tuned_runs.empty() ? kNotANumber : result.tuned_runs.front().max_final_error,
                 result.tuned_converged ? "below" : "NOT below", scenario.analysis.precision);
+    if (result.tuned_shaping.enabled && !result.tuned_runs.empty())
+      std::printf("srtune: command shaping: torque fraction %.3f, command %.3f s\n",
+                  result.tuned_shaping.torque_fraction, result.tuned_runs.front().command_duration);
     if (bounds.per_axis.available)
       std::printf("srtune: physical limit: per-axis figure %.3f s (%s; base axes %.3f s); tuned / bound = %.2f\n",
                   bounds.per_axis.time, bounds.per_axis.axes[bounds.per_axis.limiting_axis].name.c_str(),

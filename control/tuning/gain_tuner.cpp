@@ -218,7 +218,7 @@ class Chain {
     }
     ChainEvaluation entry;
     entry.point = x;
-    entry.evaluation = evaluateGains(model_, problem_, parameters_.gains(x));
+    entry.evaluation = evaluateGains(model_, problem_, parameters_.gains(x), parameters_.shaping(x));
     if (!std::isfinite(penalizedObjective(entry.evaluation))) {  // the optimisers' models cannot take it
       entry.evaluation.objective = 4.0 * problem_.scenario.simulation.duration;
       entry.evaluation.penalty = 0.0;
@@ -316,12 +316,14 @@ class Chain {
 
 // Full-duration runs of given gains on every case.
 std::vector<SimulationResult> fullRuns(const Model& model, const Scenario& scenario, const std::vector<TuningCase>& cases,
-                                       const TrackingGains& gains, int threads, bool history_of_first) {
+                                       const TrackingGains& gains, const CommandShaping& shaping, int threads,
+                                       bool history_of_first) {
   std::vector<SimulationResult> results(cases.size());
   parallelFor(static_cast<int>(cases.size()), threads, [&](int c) {
     Scenario s = scenario;
     s.initial_state = cases[c].initial_state;
     s.controller.gains = gains;
+    s.controller.shaping = shaping;
     RunOptions options;
     options.record_history = history_of_first && c == 0;
     results[c] = simulate(model, s, options);
@@ -365,12 +367,14 @@ TuningResult tuneGains(const Model& model, const Scenario& input, const TuningSe
   TuningResult result;
   result.seed = settings.seed;
   result.cases = tuningCases(model, scenario, settings);
-  const GainParameterization parameters(model, settings, scenario.controller.gains);
+  const GainParameterization parameters(model, settings, scenario.controller.gains, scenario.controller.shaping);
   result.parameters = parameters.parameters();
   result.initial_point = parameters.initialPoint();
   result.initial_gains = scenario.controller.gains;
+  result.initial_shaping = scenario.controller.shaping;
 
-  result.initial_runs = fullRuns(model, scenario, result.cases, result.initial_gains, settings.threads, false);
+  result.initial_runs = fullRuns(model, scenario, result.cases, result.initial_gains, result.initial_shaping,
+                                 settings.threads, false);
   result.initial_settling_time = worstSettling(result.initial_runs);
   result.horizon = settings.evaluation_duration ? std::min(*settings.evaluation_duration, scenario.simulation.duration)
                                                 : automaticHorizon(result.initial_settling_time, scenario.simulation.duration);
@@ -429,11 +433,12 @@ TuningResult tuneGains(const Model& model, const Scenario& input, const TuningSe
   }
   result.tuned_point = best->point;
   result.tuned_gains = parameters.gains(best->point);
+  result.tuned_shaping = parameters.shaping(best->point);
   result.tuned_evaluation = best->evaluation;
 
   // Verification over the full duration.
-  result.tuned_runs =
-      fullRuns(model, scenario, result.cases, result.tuned_gains, settings.threads, options.record_tuned_history);
+  result.tuned_runs = fullRuns(model, scenario, result.cases, result.tuned_gains, result.tuned_shaping,
+                               settings.threads, options.record_tuned_history);
   result.tuned_settling_time = worstSettling(result.tuned_runs);
   result.tuned_converged = true;
   result.tuned_limits_respected = true;

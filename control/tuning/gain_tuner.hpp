@@ -103,6 +103,7 @@ struct TuningResult {
   std::vector<GainParameter> parameters;
   std::vector<double> initial_point, tuned_point;  ///< log gains
   TrackingGains initial_gains, tuned_gains;
+  CommandShaping initial_shaping, tuned_shaping;  ///< the scenario's; the tuned run's (its fraction when tuned)
 
   double horizon = 0.0;  ///< [s] simulated per evaluation
   std::vector<TuningCase> cases;

@@ -139,6 +139,11 @@ TuningProblem makeTuningProblem(const Model& model, const Scenario& scenario, co
 }
 
 GainEvaluation evaluateGains(const Model& model, const TuningProblem& problem, const TrackingGains& gains) {
+  return evaluateGains(model, problem, gains, problem.scenario.controller.shaping);
+}
+
+GainEvaluation evaluateGains(const Model& model, const TuningProblem& problem, const TrackingGains& gains,
+                             const CommandShaping& shaping) {
   const double horizon = problem.scenario.simulation.duration;
   try {
     validateGains(gains, 3 + model.nj);
@@ -151,6 +156,7 @@ GainEvaluation evaluateGains(const Model& model, const TuningProblem& problem, c
   }
   Scenario scenario = problem.scenario;
   scenario.controller.gains = gains;
+  scenario.controller.shaping = shaping;
   RunOptions options;
   options.record_history = true;  // sampled every sample_interval, for the surrogate and the overshoot
   GainEvaluation worst;

@@ -93,8 +93,11 @@ struct GainEvaluation {
 /// objective + penalty: what an optimiser without constraints minimises.
 inline double penalizedObjective(const GainEvaluation& e) { return e.objective + e.penalty; }
 
-/// Evaluates the gains on every case. Thread-safe (the model, problem and
-/// gains are read only).
+/// Evaluates the gains on every case, with the scenario's command shaping.
+/// Thread-safe (the model, problem and gains are read only).
 GainEvaluation evaluateGains(const Model& model, const TuningProblem& problem, const TrackingGains& gains);
+/// The same with the given command shaping.
+GainEvaluation evaluateGains(const Model& model, const TuningProblem& problem, const TrackingGains& gains,
+                             const CommandShaping& shaping);
 
 }  // namespace srw

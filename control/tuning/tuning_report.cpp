@@ -78,12 +78,17 @@ json evaluationJson(const GainEvaluation& e) {
 }
 
 json sideJson(const std::vector<SimulationResult>& runs, const GainEvaluation& evaluation, double settling,
-              const TrackingGains& gains) {
+              const TrackingGains& gains, const CommandShaping& shaping) {
   json out = runs.empty() ? json::object() : runJson(runs.front());
   out["settling_time_worst_case_s"] = number(settling);
   out["overshoot_fraction"] = number(evaluation.overshoot);
   out["within_horizon"] = evaluationJson(evaluation);
   out["gains"] = gainsJson(gains);
+  out["shaping"] = shaping.enabled ? json{{"torque_fraction", shaping.torque_fraction},
+                                          {"intervals", shaping.intervals},
+                                          {"command_duration_s",
+                                           runs.empty() ? json(nullptr) : number(runs.front().command_duration)}}
+                                   : json("none");
   return out;
 }
 
@@ -114,6 +119,8 @@ std::string tuningReportJson(const Model& model, const Scenario& scenario, const
                         {"Lambda", gainFreedomName(settings.Lambda)},
                         {"K_bounds", {settings.K_lower, settings.K_upper}},
                         {"Lambda_bounds", {settings.Lambda_lower, settings.Lambda_upper}},
+                        {"shaping", settings.tune_shaping ? "tuned" : "fixed"},
+                        {"torque_fraction_bounds", {settings.torque_fraction_lower, settings.torque_fraction_upper}},
                         {"objective", objective},
                         {"global", settings.global_algorithm},
                         {"local", settings.local_algorithm},
@@ -137,8 +144,9 @@ std::string tuningReportJson(const Model& model, const Scenario& scenario, const
   report["parameters"] = parameters;
 
   report["initial"] = sideJson(result.initial_runs, result.initial_evaluation, result.initial_settling_time,
-                               result.initial_gains);
-  report["tuned"] = sideJson(result.tuned_runs, result.tuned_evaluation, result.tuned_settling_time, result.tuned_gains);
+                               result.initial_gains, result.initial_shaping);
+  report["tuned"] = sideJson(result.tuned_runs, result.tuned_evaluation, result.tuned_settling_time, result.tuned_gains,
+                             result.tuned_shaping);
   report["tuned"]["converged_all_cases"] = result.tuned_converged;
   report["tuned"]["limits_respected_all_cases"] = result.tuned_limits_respected;
   report["speedup"] = number(result.initial_settling_time / result.tuned_settling_time);

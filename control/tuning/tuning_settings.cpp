@@ -56,10 +56,15 @@ void validateTuningSettings(const Model& model, const TuningSettings& s) {
       throw TuningSettingsError(field, "bounds must be positive and finite (they are searched on a log scale)");
     if (!(lower < upper)) throw TuningSettingsError(field, "lower bound must be below the upper bound");
   };
-  if (s.K == GainFreedom::Fixed && s.Lambda == GainFreedom::Fixed)
-    throw TuningSettingsError("parameters", "nothing to tune: K and Lambda are both fixed");
+  if (s.K == GainFreedom::Fixed && s.Lambda == GainFreedom::Fixed && !s.tune_shaping)
+    throw TuningSettingsError("parameters", "nothing to tune: K, Lambda and shaping are all fixed");
   if (s.K != GainFreedom::Fixed) bounds("bounds.K", s.K_lower, s.K_upper);
   if (s.Lambda != GainFreedom::Fixed) bounds("bounds.Lambda", s.Lambda_lower, s.Lambda_upper);
+  if (s.tune_shaping) {
+    bounds("bounds.torque_fraction", s.torque_fraction_lower, s.torque_fraction_upper);
+    if (s.torque_fraction_upper > 1.0)
+      throw TuningSettingsError("bounds.torque_fraction", "a share of each torque limit: at most 1");
+  }
   if (s.settling_band && !(*s.settling_band > 0.0))
     throw TuningSettingsError("objective.settling_band", "must be positive");
   if (s.precision && !(*s.precision > 0.0)) throw TuningSettingsError("objective.precision", "must be positive");
@@ -107,14 +112,21 @@ TuningSettings readTuningSettings(const Model& model, const YamlField& root) {
     if (format->string() != "srw-tuning/1")
       format->fail("unsupported format '" + format->string() + "' (expected srw-tuning/1)");
   if (auto parameters = root.optional("parameters")) {
-    parameters->allowOnly({"K", "Lambda"});
+    parameters->allowOnly({"K", "Lambda", "shaping"});
     if (auto k = parameters->optional("K")) s.K = readFreedom(*k, true);
     if (auto lambda = parameters->optional("Lambda")) s.Lambda = readFreedom(*lambda, true);
+    if (auto shaping = parameters->optional("shaping")) {
+      const std::string value = shaping->string();
+      if (value != "fixed" && value != "tuned") shaping->fail("unknown value '" + value + "' (expected fixed or tuned)");
+      s.tune_shaping = value == "tuned";
+    }
   }
   if (auto bounds = root.optional("bounds")) {
-    bounds->allowOnly({"K", "Lambda"});
+    bounds->allowOnly({"K", "Lambda", "torque_fraction"});
     if (auto k = bounds->optional("K")) readBounds(*k, s.K_lower, s.K_upper);
     if (auto lambda = bounds->optional("Lambda")) readBounds(*lambda, s.Lambda_lower, s.Lambda_upper);
+    if (auto fraction = bounds->optional("torque_fraction"))
+      readBounds(*fraction, s.torque_fraction_lower, s.torque_fraction_upper);
   }
   if (auto objective = root.optional("objective")) {
     objective->allowOnly({"settling_band", "precision", "evaluation_duration", "overshoot_limit", "chatter_limit"});

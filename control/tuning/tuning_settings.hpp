@@ -7,9 +7,12 @@
 ///     parameters:
 ///       K: grouped            # grouped | independent | uniform
 ///       Lambda: fixed         # fixed (the scenario's; identity = the paper's law) | grouped | independent | uniform
-///     bounds:                 # [lower, upper] per matrix, > 0, lower < upper (searched on a log scale)
+///       shaping: fixed        # fixed (the scenario's controller.shaping) | tuned: shape the set-point
+///                             # (control/command_shaping.hpp) and tune its torque fraction with the gains
+///     bounds:                 # [lower, upper], > 0, lower < upper (searched on a log scale)
 ///       K: [0.5, 10]
 ///       Lambda: [0.5, 20]
+///       torque_fraction: [0.3, 1]   # the command's share of the torque limits, at most 1
 ///     objective:
 ///       settling_band: 1e-3   # [rad]; default: the scenario's analysis.settling_band
 ///       precision: 1e-9       # [rad]; default: the scenario's analysis.precision (checked once, at the end)
@@ -75,6 +78,9 @@ struct TuningSettings {
   GainFreedom Lambda = GainFreedom::Fixed;
   double K_lower = 0.5, K_upper = 10.0;            ///< [1/s]
   double Lambda_lower = 0.5, Lambda_upper = 20.0;  ///< [1/s]
+  /// Tune the command shaping's torque fraction (and switch shaping on).
+  bool tune_shaping = false;
+  double torque_fraction_lower = 0.3, torque_fraction_upper = 1.0;
 
   std::optional<double> settling_band;        ///< [rad]; nullopt: the scenario's
   std::optional<double> precision;            ///< [rad]; nullopt: the scenario's

@@ -62,6 +62,11 @@ void tuningRun(benchmark::State& state, const char* tuning_file) {
   state.counters["converged"] = result.tuned_converged ? 1.0 : 0.0;
 }
 
+// K and Lambda grouped and the command shaping's torque fraction (21
+// parameters), CRS2 then BOBYQA, 1600 evaluations / 50 s: the shipped run.
+void BM_TuningRunPaperShaped(benchmark::State& state) { tuningRun(state, "paper_shaped.yaml"); }
+BENCHMARK(BM_TuningRunPaperShaped)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
 // K and Lambda grouped (20 parameters), CRS2 then BOBYQA, 1000 evaluations / 50 s.
 void BM_TuningRunPaperLambda(benchmark::State& state) { tuningRun(state, "paper_lambda.yaml"); }
 BENCHMARK(BM_TuningRunPaperLambda)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();

@@ -1,5 +1,5 @@
 // srtune run as a user would: the end-to-end tuning of the paper scenario
-// with Lambda free (gains srexec reads as they are, the report against the
+// with Lambda and the command shaping free (gains srexec reads as they are, the report against the
 // physical limit, the plots), and bad input (inverted or non-positive
 // bounds, an unknown algorithm, a manoeuvre that cannot settle within the
 // scenario's duration): a clear message, a non-zero exit code, no gains file.
@@ -77,11 +77,13 @@ class SrtuneCli : public ::testing::Test {
   fs::path directory_;
 };
 
-TEST_F(SrtuneCli, LambdaFreeTuningSettlesNearThePhysicalLimitAndSrexecReadsTheGains) {
-  // The shipped Lambda-free tuning with a budget that keeps the test short.
-  std::string tuning = readFile(SRW_DATA_DIR "/tuning/paper_lambda.yaml");
-  tuning.replace(tuning.find("max_evaluations: 1000"), 21, "max_evaluations: 500");
-  tuning.replace(tuning.find("max_wall_time: 50"), 17, "max_wall_time: 35");
+TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSrexecReadsTheGains) {
+  // The shipped tuning (K, Lambda and the command shaping's torque fraction)
+  // with a budget that keeps the test short.
+  std::string tuning = readFile(SRW_DATA_DIR "/tuning/paper_shaped.yaml");
+  // (an evaluation budget, so the run repeats: the clock must not bind).
+  tuning.replace(tuning.find("max_evaluations: 1600"), 21, "max_evaluations: 1000");
+  tuning.replace(tuning.find("max_wall_time: 50"), 17, "max_wall_time: 90");
   const std::string tuning_file = write("tuning.yaml", tuning);
   const fs::path output = directory_ / "tuned";
   const RunResult r = run(kSrtune, {kPaper, "--tuning", tuning_file, "--output", output.string(), "--seed", "3"});
@@ -106,13 +108,20 @@ TEST_F(SrtuneCli, LambdaFreeTuningSettlesNearThePhysicalLimitAndSrexecReadsTheGa
   EXPECT_GT(report["search"]["evaluations"].get<int>(), 0);
   EXPECT_GT(report["search"]["evaluations_per_second"].get<double>(), 0.0);
   EXPECT_TRUE(report["budget_limited"].is_boolean());
-  // Against the physical limit: a lower bound is never beaten; the ratio is
-  // what the note reports (the issue's goal 1.3, requirement 1.5: see the
-  // tuning README for why the tracking law stays near 1.9).
+  // Against the physical limit: a lower bound is never beaten, and the
+  // issue's requirement (1.5; goal 1.3) holds even with this small budget.
   const double bound = report["bound"]["per_axis"]["time_s"], ratio = report["bound"]["tuned_over_per_axis_bound"];
   EXPECT_NEAR(ratio, tuned / bound, 1e-12);
   EXPECT_GE(ratio, 1.0);
-  EXPECT_LT(ratio, 2.2);
+  EXPECT_LE(ratio, 1.5);
+  EXPECT_LE(report["tuned"]["sign_changes_max_per_actuator"].get<int>(), 8);
+  const json& shaping = report["tuned"]["shaping"];
+  ASSERT_TRUE(shaping.is_object()) << shaping;
+  EXPECT_GE(shaping["torque_fraction"].get<double>(), 0.5);
+  EXPECT_LE(shaping["torque_fraction"].get<double>(), 1.0);
+  // The coordinates enter the band near the command's end (its last 1e-3 rad
+  // take a few tens of ms), not seconds after it.
+  EXPECT_NEAR(shaping["command_duration_s"].get<double>(), tuned, 0.5);
   RecordProperty("tuned_settling_time_s", std::to_string(tuned));
   RecordProperty("per_axis_bound_s", std::to_string(bound));
   RecordProperty("tuned_over_bound", std::to_string(ratio));
@@ -135,6 +144,7 @@ TEST_F(SrtuneCli, LambdaFreeTuningSettlesNearThePhysicalLimitAndSrexecReadsTheGa
   const json summary = json::parse(readFile(executed / "summary.json"));
   EXPECT_EQ(summary["settling_time_s"].get<double>(), tuned);
   EXPECT_TRUE(summary["converged"].get<bool>());
+  EXPECT_EQ(summary["settings"]["shaping"]["torque_fraction"].get<double>(), shaping["torque_fraction"].get<double>());
 }
 
 TEST_F(SrtuneCli, InvertedOrNonPositiveBoundsAreBadInput) {

@@ -56,7 +56,8 @@ class TuningFileTest : public ::testing::Test {
 };
 
 TEST_F(TuningFileTest, ShippedTuningFilesLoad) {
-  for (const char* name : {"paper_law.yaml", "paper_lambda.yaml", "paper_lambda_robust.yaml", "paper_quick.yaml"}) {
+  for (const char* name :
+       {"paper_law.yaml", "paper_lambda.yaml", "paper_lambda_robust.yaml", "paper_quick.yaml", "paper_shaped.yaml"}) {
     SCOPED_TRACE(name);
     const TuningSettings s = loadTuningFile(paper().model, std::string(SRW_DATA_DIR "/tuning/") + name);
     EXPECT_NE(s.K, GainFreedom::Fixed);
@@ -136,6 +137,35 @@ TEST_F(TuningFileTest, BadSettingsAreRefusedNamingTheField) {
   expectRejected("robust: {nominal: false}\n", "robust.nominal", "no initial condition");
   expectRejected("format: srw-tuning/2\n", "format", "unsupported format");
   expectRejected("serach: {seed: 1}\n", "serach", "");
+  expectRejected("parameters: {shaping: free}\n", "parameters.shaping", "unknown value 'free'");
+  expectRejected("parameters: {shaping: tuned}\nbounds: {torque_fraction: [0.5, 1.2]}\n", "bounds.torque_fraction",
+                 "at most 1");
+  expectRejected("parameters: {shaping: tuned}\nbounds: {torque_fraction: [0.9, 0.6]}\n", "bounds.torque_fraction",
+                 "lower bound must be below");
+}
+
+TEST_F(TuningFileTest, TunedShapingAddsTheTorqueFractionAsOneLogParameter) {
+  const TuningSettings s = loadTuningFile(
+      paper().model, write("parameters: {K: uniform, shaping: tuned}\nbounds: {torque_fraction: [0.4, 0.9]}\n"));
+  EXPECT_TRUE(s.tune_shaping);
+  EXPECT_EQ(s.torque_fraction_lower, 0.4);
+  EXPECT_EQ(s.torque_fraction_upper, 0.9);
+  const int n = 3 + paper().model.nj;
+  CommandShaping off;  // the scenario does not shape: the tuner switches it on, from the default fraction
+  const GainParameterization p(paper().model, s, uniformGains(n, 1.5), off);
+  ASSERT_EQ(p.size(), 2);
+  EXPECT_EQ(p.parameters()[1].target, GainParameter::Target::TorqueFraction);
+  EXPECT_TRUE(p.parameters()[1].coordinates.empty());
+  const std::vector<double> x0 = p.initialPoint();
+  EXPECT_NEAR(std::exp(x0[1]), off.torque_fraction, 1e-15);
+  const std::vector<double> x = {std::log(3.0), std::log(0.55)};
+  const CommandShaping shaping = p.shaping(x);
+  EXPECT_TRUE(shaping.enabled);
+  EXPECT_NEAR(shaping.torque_fraction, 0.55, 1e-15);
+  // The fraction does not leak into the gains.
+  EXPECT_LT((p.gains(x).K - 3.0 * MatX::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_EQ(p.gains(x).Lambda, MatX::Identity(n, n));
+  EXPECT_NEAR(p.shaping({0.0, std::log(1.0)}).torque_fraction, 1.0, 0.0);
 }
 
 TEST(GainParameters, GroupedSharesOneGainPerBaseAxisAndPerJointIndexOverTheArms) {
@@ -154,7 +184,7 @@ TEST(GainParameters, GroupedSharesOneGainPerBaseAxisAndPerJointIndexOverTheArms)
       const int coordinate = group.coordinates[a];
       EXPECT_EQ(model.joint_body[coordinate - 3], model.arms[a].bodies[j]) << group.name;
     }
-    EXPECT_TRUE(p.parameters()[13 + j].lambda);
+    EXPECT_EQ(p.parameters()[13 + j].target, GainParameter::Target::Lambda);
   }
   // Every coordinate is in exactly one K group and one Lambda group.
   std::vector<int> count(3 + model.nj, 0);
