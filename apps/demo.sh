@@ -22,6 +22,10 @@ echo "== the paper's simulation (section 3): Lyapunov tracking law on the full n
 "$bin/srexec" data/scenarios/paper.yaml --output "$out/paper"
 
 echo
+echo "== the same manoeuvre with the gains and command shaping srtune found (data/tuning/paper_shaped_gains.yaml)"
+"$bin/srexec" data/scenarios/paper_tuned.yaml --output "$out/paper_tuned"
+
+echo
 echo "== capture planning: the reference target, free base (OMPL + Ipopt), then executed on the full plant"
 "$bin/srplan" data/targets/capture_reference.yaml --robot data/robots/he2013.yaml \
   --start data/states/paper_initial.yaml --output "$out/capture"
@@ -42,5 +46,6 @@ echo "  drift/                           free-drift time history, conservation f
 echo "  paper/                           history.csv, summary.json and plots: paper figs 2-5 (attitude.png,"
 echo "                                   arm1_joints_1_3_5.png, base_torque.png, arm1_joint_torques.png),"
 echo "                                   lyapunov.png, error_log.png"
+echo "  paper_tuned/                     the same with the tuned gains and command shaping (settles in 4.35 s)"
 echo "  capture/                         the capture plan: trajectory.csv, report.json, plots, execute.yaml"
 echo "  capture_run/                     the plan executed by srexec on the full nonlinear plant"
