@@ -88,6 +88,10 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
                 scenario.analysis.settling_band, result.settling_time, peak_base, peak_joint,
                 result.limits_respected ? "respected" : "EXCEEDED", 100.0 * result.saturated_fraction,
                 result.sign_changes);
+    if (scenario.controller.shaping.enabled)
+      std::printf("srexec: command shaping: the law tracked the time-optimal command for %.0f%% of the torque "
+                  "limits (%.3f s); errors are from the set-point\n",
+                  100.0 * scenario.controller.shaping.torque_fraction, result.command_duration);
     std::printf("srexec: momentum drift: linear %.2e kg m/s, angular balance %.2e kg m^2/s\n",
                 result.linear_momentum_drift, result.angular_momentum_drift);
     std::printf("srexec: results in %s/ (history.csv, summary.json%s)\n", output_dir.c_str(),

@@ -8,6 +8,8 @@
 // dynamics) per wall second; `converged` 1 when every run reached 1e-9 rad.
 #include <benchmark/benchmark.h>
 
+#include "control/command_shaping.hpp"
+#include "control/control_coordinates.hpp"
 #include "control/control_model.hpp"
 #include "core/joint_trajectory.hpp"
 #include "control/scenario.hpp"
@@ -99,5 +101,37 @@ void BM_TrajectoryEvaluate(benchmark::State& state) {
 BENCHMARK(BM_TrajectoryEvaluate)->Unit(benchmark::kNanosecond);
 
 }  // namespace
+
+// Building the shaped command of the paper manoeuvre (control/command_shaping.hpp):
+// 2N + 1 = 401 control mass matrices and the two phase-plane passes. Paid
+// once per simulate() call with shaping on.
+void BM_ShapedCommandBuild(benchmark::State& state) {
+  const Model& model = paper().model;
+  const Scenario& scenario = paper().scenario;
+  Data data(model);
+  VecX start(3 + model.nj);
+  controlCoordinates(model, scenario.initial_state.q, start);
+  TrackingReference target, scratch;
+  scenario.reference.evaluate(0.0, target, scratch);
+  CommandShaping shaping;
+  shaping.enabled = true;
+  double duration = 0.0;
+  for (auto _ : state) {
+    const ShapedCommand command = ShapedCommand::build(model, data, scenario.controller.model_kind, start,
+                                                       target.position, scenario.controller.limits, shaping);
+    duration = command.duration();
+    benchmark::DoNotOptimize(command);
+  }
+  state.counters["command_duration_s"] = duration;
+}
+BENCHMARK(BM_ShapedCommandBuild)->Unit(benchmark::kMillisecond);
+
+// The paper scenario with the tuned gains and command shaping
+// (data/scenarios/paper_tuned.yaml), as the tuner evaluates it (no history).
+void BM_PaperTunedShapedScenario(benchmark::State& state) {
+  static const LoadedScenario tuned = loadScenarioFile(SRW_DATA_DIR "/scenarios/paper_tuned.yaml");
+  runScenario(state, tuned.scenario, false);
+}
+BENCHMARK(BM_PaperTunedShapedScenario)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 BENCHMARK_MAIN();
