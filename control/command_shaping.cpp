@@ -56,7 +56,8 @@ ShapedCommand ShapedCommand::build(const Model& model, Data& data, ControlModelK
     bounded = bounded || std::isfinite(limits.torque[i]);
   }
   if (!bounded)
-    throw std::invalid_argument("command shaping: needs a finite torque limit on at least one actuator the command uses");
+    throw std::invalid_argument(
+        "command shaping: needs a finite torque limit on at least one actuator the command uses");
 
   // a_k: the acceleration bound of interval k (its ends and midpoint).
   const double f = shaping.torque_fraction;

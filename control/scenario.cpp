@@ -225,7 +225,8 @@ std::string formatGainsYaml(const Model& model, const TrackingGains& gains,
       out += "shaping: none\n";
     } else {
       std::snprintf(buffer, sizeof buffer, "%.17g", shaping->torque_fraction);
-      out += std::string("shaping: {torque_fraction: ") + buffer + ", intervals: " + std::to_string(shaping->intervals) + "}\n";
+      out += std::string("shaping: {torque_fraction: ") + buffer +
+             ", intervals: " + std::to_string(shaping->intervals) + "}\n";
     }
   }
   return out;

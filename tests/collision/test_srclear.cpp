@@ -2,14 +2,13 @@
 // violation, 2 bad input), the JSON report, and the continuous check between
 // trajectory samples.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/run_command.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace {
 
@@ -18,43 +17,22 @@ const std::string kStowed = SRW_DATA_DIR "/states/paper_initial.yaml";
 const std::string kTarget = SRW_DATA_DIR "/targets/reference.yaml";
 const std::string kData = SRW_TEST_DATA_DIR "/collision/";
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
+using Outcome = srw::testing::CommandResult;
 
-Outcome srclear(const std::string& arguments) {
-  // ctest runs test processes in parallel: the name must be unique across them.
-  static int calls = 0;
-  const std::string base =
-      ::testing::TempDir() + "srclear_" + std::to_string(::getpid()) + "_" + std::to_string(++calls);
-  const std::string command =
-      std::string(SRW_APPS_DIR) + "/srclear " + arguments + " > " + base + ".out 2> " + base + ".err";
-  const int status = std::system(command.c_str());
-  Outcome run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const std::string& file) {
-    std::ifstream in(file);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
-  run.out = slurp(base + ".out");
-  run.err = slurp(base + ".err");
-  std::remove((base + ".out").c_str());
-  std::remove((base + ".err").c_str());
-  return run;
+Outcome srclear(const std::vector<std::string>& arguments) {
+  const srw::testing::TemporaryDirectory scratch("srclear_test");
+  return srw::testing::runCommand(SRW_APPS_DIR "/srclear", arguments, scratch.path());
 }
 
 TEST(Srclear, StowedPostureWithTheTargetIsClear) {
-  const Outcome run = srclear(kRobot + " --state " + kStowed + " --target " + kTarget);
+  const Outcome run = srclear({kRobot, "--state", kStowed, "--target", kTarget});
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
   for (const char* word : {"arm-arm", "arm-self", "arm-base", "arm-world", "base-world", "overall", "clear"})
     EXPECT_NE(run.out.find(word), std::string::npos) << word << "\n" << run.out;
 }
 
 TEST(Srclear, JsonReportAndAMarginAboveTheClearance) {
-  const Outcome run = srclear(kRobot + " --state " + kStowed + " --target " + kTarget + " --json");
+  const Outcome run = srclear({kRobot, "--state", kStowed, "--target", kTarget, "--json"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json report = nlohmann::json::parse(run.out);
   EXPECT_TRUE(report["clear"].get<bool>());
@@ -65,15 +43,15 @@ TEST(Srclear, JsonReportAndAMarginAboveTheClearance) {
     EXPECT_GE(report["categories"][category]["distance_m"].get<double>(), minimum) << category;
   EXPECT_EQ(report["categories"]["arm-world"]["pair"][1].get<std::string>(), "target");
   // A margin above the minimum is violated: exit 1.
-  const Outcome strict = srclear(kRobot + " --state " + kStowed + " --target " + kTarget + " --margin " +
-                             std::to_string(minimum + 0.01));
+  const Outcome strict =
+      srclear({kRobot, "--state", kStowed, "--target", kTarget, "--margin", std::to_string(minimum + 0.01)});
   EXPECT_EQ(strict.exit_code, 1) << strict.out;
   EXPECT_NE(strict.out.find("VIOLATION"), std::string::npos);
 }
 
 TEST(Srclear, CollisionBetweenTwoClearSamplesIsFound) {
-  const Outcome run = srclear(kRobot + " --trajectory " + kData + "trajectory_sweep.csv --target " + kData +
-                          "target_in_sweep.yaml --json");
+  const Outcome run = srclear(
+      {kRobot, "--trajectory", kData + "trajectory_sweep.csv", "--target", kData + "target_in_sweep.yaml", "--json"});
   ASSERT_EQ(run.exit_code, 1) << run.out << run.err;
   const nlohmann::json report = nlohmann::json::parse(run.out);
   EXPECT_FALSE(report["clear"].get<bool>());
@@ -88,42 +66,44 @@ TEST(Srclear, CollisionBetweenTwoClearSamplesIsFound) {
 }
 
 TEST(Srclear, ControlFormatTrajectoryWithTheStateGivingTheBase) {
-  const Outcome run = srclear(kRobot + " --trajectory " + kData + "trajectory_control_format.csv --state " + kStowed +
-                          " --target " + kTarget);
+  const Outcome run = srclear(
+      {kRobot, "--trajectory", kData + "trajectory_control_format.csv", "--state", kStowed, "--target", kTarget});
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
   EXPECT_NE(run.out.find("5 samples"), std::string::npos) << run.out;
 }
 
 TEST(Srclear, AllowedPairsAreNotChecked) {
   // The sweep is free once its obstacle may touch arm 1's boom.
-  const Outcome run = srclear(kRobot + " --trajectory " + kData + "trajectory_sweep.csv --target " + kData +
-                          "target_in_sweep.yaml --allow arm1/link2:obstacle --allow arm1/link3:obstacle");
+  const Outcome run = srclear({kRobot, "--trajectory", kData + "trajectory_sweep.csv", "--target",
+                               kData + "target_in_sweep.yaml", "--allow", "arm1/link2:obstacle", "--allow",
+                               "arm1/link3:obstacle"});
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
 }
 
 TEST(Srclear, BadInputExitsWithTwoAndSaysWhy) {
   struct Case {
-    std::string arguments, words;
+    std::vector<std::string> arguments;
+    std::string words;
   };
   const std::vector<Case> cases = {
-      {SRW_TEST_DATA_DIR "/robots/bad/unknown_collision_shape.yaml --state " + kStowed, "unknown shape"},
-      {SRW_TEST_DATA_DIR "/robots/bad/negative_capsule_radius.yaml --state " + kStowed, "positive"},
-      {kData + "missing_geometry.yaml --state " + kStowed, "no collision geometry"},
-      {kRobot + " --state " + kStowed + " --target " + kData + "target_negative_size.yaml", "box.size"},
-      {kRobot + " --state " + kStowed + " --target " + kData + "target_unknown_key.yaml", "colour"},
-      {kRobot + " --trajectory " + kData + "csv_time_not_increasing.csv", "increase"},
-      {kRobot + " --trajectory " + kData + "csv_missing_joint.csv", "arm2/link3"},
-      {kRobot + " --state /no/such/state.yaml", "cannot open"},
-      {kRobot, "--state or --trajectory"},
-      {kRobot + " --state " + kStowed + " --margin -1", "margin"},
-      {kRobot + " --state " + kStowed + " --allow arm1/link7", "NAME:NAME"},
-      {kRobot + " --state " + kStowed + " --allow arm1/link9:target", "arm1/link9"},
-      {kRobot + " --state " + kStowed + " --no-such-option", "no-such-option"},
+      {{SRW_TEST_DATA_DIR "/robots/bad/unknown_collision_shape.yaml", "--state", kStowed}, "unknown shape"},
+      {{SRW_TEST_DATA_DIR "/robots/bad/negative_capsule_radius.yaml", "--state", kStowed}, "positive"},
+      {{kData + "missing_geometry.yaml", "--state", kStowed}, "no collision geometry"},
+      {{kRobot, "--state", kStowed, "--target", kData + "target_negative_size.yaml"}, "box.size"},
+      {{kRobot, "--state", kStowed, "--target", kData + "target_unknown_key.yaml"}, "colour"},
+      {{kRobot, "--trajectory", kData + "csv_time_not_increasing.csv"}, "increase"},
+      {{kRobot, "--trajectory", kData + "csv_missing_joint.csv"}, "arm2/link3"},
+      {{kRobot, "--state", "/no/such/state.yaml"}, "cannot open"},
+      {{kRobot}, "--state or --trajectory"},
+      {{kRobot, "--state", kStowed, "--margin", "-1"}, "margin"},
+      {{kRobot, "--state", kStowed, "--allow", "arm1/link7"}, "NAME:NAME"},
+      {{kRobot, "--state", kStowed, "--allow", "arm1/link9:target"}, "arm1/link9"},
+      {{kRobot, "--state", kStowed, "--no-such-option"}, "no-such-option"},
   };
   for (const Case& c : cases) {
     const Outcome run = srclear(c.arguments);
-    EXPECT_EQ(run.exit_code, 2) << c.arguments << "\n" << run.out << run.err;
-    EXPECT_NE(run.err.find(c.words), std::string::npos) << c.arguments << "\n" << run.err;
+    EXPECT_EQ(run.exit_code, 2) << c.arguments.front() << " ... " << c.words << "\n" << run.out << run.err;
+    EXPECT_NE(run.err.find(c.words), std::string::npos) << c.words << "\n" << run.err;
     EXPECT_TRUE(run.out.empty() || run.out.find("clear") == std::string::npos) << run.out;
   }
 }

@@ -13,6 +13,7 @@
 #include "control/control_coordinates.hpp"
 #include "control/scenario.hpp"
 #include "core/input_error.hpp"
+#include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace srw {
@@ -128,20 +129,17 @@ TEST(ScenarioFile, RejectsBadScenariosNamingFileAndField) {
   }
 }
 
+// srexec with its output and exit code (stdout and stderr together: the
+// checks below look for words in either).
 struct AppRun {
   int exit_code;
   std::string output;
 };
 
-AppRun srexec(const std::string& arguments) {
+AppRun srexec(const std::vector<std::string>& arguments) {
   const testing::TemporaryDirectory scratch("srexec_test_log");
-  const std::string log = scratch.file("log.txt");
-  const std::string command = std::string(SRW_APPS_DIR "/srexec ") + arguments + " > " + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+  const testing::CommandResult r = testing::runCommand(SRW_APPS_DIR "/srexec", arguments, scratch.path());
+  return {r.exit_code, r.out + r.err};
 }
 
 TEST(SrexecCli, BadScenariosExitTwoAndLeaveNoOutput) {
@@ -149,7 +147,7 @@ TEST(SrexecCli, BadScenariosExitTwoAndLeaveNoOutput) {
   const std::string parent = scratch.path();
   for (const BadScenario& bad : kBadScenarios) {
     const std::string out = parent + "/" + bad.file;
-    const AppRun run = srexec(kData + bad.file + " --output " + out);
+    const AppRun run = srexec({kData + bad.file, "--output", out});
     EXPECT_EQ(run.exit_code, 2) << bad.file << ": " << run.output;
     EXPECT_NE(run.output.find(bad.named ? bad.named : bad.file), std::string::npos) << run.output;  // names the file...
     EXPECT_NE(run.output.find(bad.field), std::string::npos) << run.output; // ... and the field
@@ -161,7 +159,7 @@ TEST(SrexecCli, BadScenariosExitTwoAndLeaveNoOutput) {
 TEST(SrexecCli, WritesHistorySummaryAndPlots) {
   const testing::TemporaryDirectory scratch("srexec_short");
   const std::string out = scratch.file("run");
-  const AppRun run = srexec(kData + "short_paper.yaml --output " + out + " --quiet");
+  const AppRun run = srexec({kData + "short_paper.yaml", "--output", out, "--quiet"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(run.output.empty()) << run.output;  // --quiet
   for (const char* file : {"history.csv", "summary.json", "scenario.yaml"})

@@ -18,6 +18,8 @@
 #include "core/rotation.hpp"
 #include "planning/capture_target.hpp"
 #include "planning/so3.hpp"
+#include "tests/support/run_command.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -28,10 +30,13 @@ const std::string kApps = SRW_APPS_DIR;
 const std::string kRobot = SRW_DATA_DIR "/robots/he2013.yaml";
 const std::string kStowed = SRW_DATA_DIR "/states/paper_initial.yaml";
 
-int run(const std::string& command) {
-  const int status = std::system((command + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+// Runs an app; its output goes to the test log only when a check fails.
+testing::CommandResult runApp(const std::string& app, const std::vector<std::string>& arguments) {
+  const testing::TemporaryDirectory scratch("srplan_test_log");
+  return testing::runCommand(kApps + "/" + app, arguments, scratch.path());
 }
+
+int run(const std::string& app, const std::vector<std::string>& arguments) { return runApp(app, arguments).exit_code; }
 
 fs::path scratchRoot() { return fs::temp_directory_path() / ("srw_test_srplan_" + std::to_string(::getpid())); }
 
@@ -54,16 +59,18 @@ nlohmann::json readJson(const std::string& file) {
   return nlohmann::json::parse(in);
 }
 
-std::string srplan(const std::string& target, const std::string& out, const std::string& extra = "") {
-  return kApps + "/srplan " + target + " --robot " + kRobot + " --start " + kStowed + " --output " + out +
-         " --quiet " + extra;
+std::vector<std::string> srplan(const std::string& target, const std::string& out,
+                                const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> arguments = {target, "--robot", kRobot, "--start", kStowed, "--output", out, "--quiet"};
+  arguments.insert(arguments.end(), extra.begin(), extra.end());
+  return arguments;
 }
 
 // One successful plan shared by the tests below.
 const std::string& referencePlan() {
   static const std::string out = [] {
     const std::string dir = scratch("reference");
-    EXPECT_EQ(run(srplan(SRW_DATA_DIR "/targets/capture_reference.yaml", dir)), 0);
+    EXPECT_EQ(run("srplan", srplan(SRW_DATA_DIR "/targets/capture_reference.yaml", dir)), 0);
     return dir;
   }();
   return out;
@@ -98,7 +105,7 @@ TEST(Srplan, WritesTrajectoryReportAndPlots) {
 
 TEST(Srplan, UnreachableTargetExitsOneWithoutTrajectory) {
   const std::string out = scratch("unreachable");
-  EXPECT_EQ(run(srplan(SRW_TEST_DATA_DIR "/planning/target_unreachable.yaml", out)), 1);
+  EXPECT_EQ(run("srplan", srplan(SRW_TEST_DATA_DIR "/planning/target_unreachable.yaml", out)), 1);
   EXPECT_FALSE(fs::exists(out + "/trajectory.csv"));
   const nlohmann::json report = readJson(out + "/report.json");
   EXPECT_EQ(report["status"], "unreachable");
@@ -107,23 +114,26 @@ TEST(Srplan, UnreachableTargetExitsOneWithoutTrajectory) {
 
 TEST(Srplan, StartFromAScenarioUsesItsRobot) {
   const std::string out = scratch("scenario");
-  const std::string command = kApps + "/srplan " + SRW_TEST_DATA_DIR "/planning/target_unreachable.yaml --start " +
-                              SRW_DATA_DIR "/scenarios/paper.yaml --output " + out + " --quiet";
   if (!fs::exists(SRW_DATA_DIR "/scenarios/paper.yaml")) GTEST_SKIP() << "no paper scenario";
-  EXPECT_EQ(run(command), 1);  // planned (unreachable), not bad input
+  EXPECT_EQ(run("srplan", {SRW_TEST_DATA_DIR "/planning/target_unreachable.yaml", "--start",
+                           SRW_DATA_DIR "/scenarios/paper.yaml", "--output", out, "--quiet"}),
+            1);  // planned (unreachable), not bad input
   EXPECT_EQ(readJson(out + "/report.json")["status"], "unreachable");
 }
 
 TEST(Srplan, BadInputExitsTwoAndLeavesNoOutput) {
   const std::string out = scratch("bad");
-  EXPECT_EQ(run(srplan(SRW_TEST_DATA_DIR "/planning/bad_unknown_arm.yaml", out)), 2);
+  const std::string bad_target = SRW_TEST_DATA_DIR "/planning/bad_unknown_arm.yaml";
+  const testing::CommandResult unknown_arm = runApp("srplan", srplan(bad_target, out));
+  EXPECT_EQ(unknown_arm.exit_code, 2) << unknown_arm.err;
+  EXPECT_NE(unknown_arm.err.find(bad_target), std::string::npos) << unknown_arm.err;  // names the file ...
+  EXPECT_NE(unknown_arm.err.find("handles[0].arm"), std::string::npos) << unknown_arm.err;  // ... and the field
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(run(srplan(SRW_DATA_DIR "/targets/capture_reference.yaml", out, "--base-mode sideways")), 2);
-  EXPECT_EQ(run(kApps + "/srplan " + SRW_DATA_DIR "/targets/capture_reference.yaml --robot /nonexistent.yaml --start " +
-                kStowed + " --output " + out),
+  EXPECT_EQ(run("srplan", srplan(SRW_DATA_DIR "/targets/capture_reference.yaml", out, {"--base-mode", "sideways"})), 2);
+  EXPECT_EQ(run("srplan", {SRW_DATA_DIR "/targets/capture_reference.yaml", "--robot", "/nonexistent.yaml", "--start",
+                           kStowed, "--output", out}),
             2);
-  EXPECT_EQ(run(kApps + "/srplan " + SRW_DATA_DIR "/targets/capture_reference.yaml --start " + kStowed + " --output " +
-                out),
+  EXPECT_EQ(run("srplan", {SRW_DATA_DIR "/targets/capture_reference.yaml", "--start", kStowed, "--output", out}),
             2);  // a state file needs --robot
   EXPECT_FALSE(fs::exists(out));
 }
@@ -142,7 +152,7 @@ TEST(Srplan, ExecutedPlanPutsEveryToolOnItsHandle) {
   if (!fs::exists(kApps + "/srexec")) GTEST_SKIP() << "srexec not built";
   const std::string& plan = referencePlan();
   const std::string executed = scratch("executed");
-  ASSERT_EQ(run(kApps + "/srexec " + plan + "/execute.yaml --output " + executed + " --quiet"), 0);
+  ASSERT_EQ(run("srexec", {plan + "/execute.yaml", "--output", executed, "--quiet"}), 0);
   // The final state from the history: base position, attitude, joints.
   std::ifstream history(executed + "/history.csv");
   std::string header, line, last;
@@ -212,7 +222,7 @@ TEST(Srplan, ExecutedPlanPutsEveryToolOnItsHandle) {
   }
   // The plan's margin (0.02 m), over the whole executed motion and with the
   // tools' contact with the target not allowed: the handles keep them clear.
-  EXPECT_EQ(run(kApps + "/srclear " + kRobot + " --trajectory " + csv + " --target " + geometry + " --margin 0.02"), 0);
+  EXPECT_EQ(run("srclear", {kRobot, "--trajectory", csv, "--target", geometry, "--margin", "0.02"}), 0);
 }
 
 }  // namespace
