@@ -161,19 +161,6 @@ ClearanceResult clearance(const CollisionModel& cm, CollisionData& cd, const Con
   return result;
 }
 
-Eigen::Matrix<double, 3, Eigen::Dynamic> pointJacobian(const Model& model, const Data& data, int body,
-                                                       const Vec3& p_I) {
-  Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, model.nv);
-  if (body < 0) return J;
-  const Vec3 r = p_I - data.p_IL[0];
-  auto fill = [&](int column) {
-    J.col(column) = data.S.col(column).head<3>() + data.S.col(column).tail<3>().cross(r);
-  };
-  for (int c = 0; c < 6; ++c) fill(c);
-  for (int b = body; b > 0; b = model.bodies[b].parent) fill(6 + model.bodies[b].joint);
-  return J;
-}
-
 VecX distanceGradient(const CollisionModel& cm, const CollisionData& cd, const PairDistance& pd) {
   const Model& model = cm.model();
   VecX g = VecX::Zero(model.nv);

@@ -58,15 +58,6 @@ ClearanceResult clearance(const CollisionModel& cm, CollisionData& cd, const Con
 /// (updatePlacements or any query).
 PairDistance pairDistance(const CollisionModel& cm, CollisionData& cd, int pair);
 
-/// Point Jacobian, 3 x nv: the velocity in I of the point of body `body` now
-/// at p_I (needs forwardKinematics) is J u, u the generalised speeds. From
-/// the joint motion subspaces about O (the base centre of mass):
-///   J.col(c) = S_c.linear + S_c.angular x (p_I - O)
-/// for the base columns and the joints on the body's path; zero elsewhere.
-/// `body` = -1 (a world object) gives zero.
-Eigen::Matrix<double, 3, Eigen::Dynamic> pointJacobian(const Model& model, const Data& data, int body,
-                                                       const Vec3& p_I);
-
 /// Gradient of a pair's signed distance, size nv, at the last update:
 /// d/dt distance = g . u. Its joint part is the partial derivative with
 /// respect to the joint angles [m/rad]; its base part is along the base

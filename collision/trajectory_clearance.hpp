@@ -3,9 +3,7 @@
 /// Clearance along a sampled trajectory (what `srclear --trajectory` runs),
 /// and the reader of joint trajectory CSV files.
 ///
-/// Trajectory CSV (kept in this one place so that it can follow the control
-/// issue's trajectory format). It reads the control library's
-/// `srw-trajectory/1` files (control/joint_trajectory.hpp: `time`,
+/// Trajectory CSV. It reads `srw-trajectory/1` files (core/joint_trajectory.hpp: `time`,
 /// `base_roll`..., `arm1/link1`, `arm1/link1_rate`, `arm1/link1_acc`...)
 /// and, more loosely, any CSV time history with these columns: a header row,
 /// then one row per sample, comma-separated; blank lines and lines starting
@@ -20,7 +18,9 @@
 ///   base_roll base_pitch base_yaw | roll pitch yaw | quat_w quat_x quat_y quat_z
 ///                              optional base attitude (R_IB = Rz(yaw) Ry(pitch) Rx(roll))
 /// Other columns (rates, accelerations, torques...) are ignored. Without base
-/// columns the base pose is the default configuration's.
+/// columns the base pose is the default configuration's. It is looser than
+/// core's reader (readJointTrajectoryCsv) on purpose: srexec's history.csv,
+/// with the base pose as simulated, is what `make demo` checks.
 #include <array>
 #include <string>
 #include <vector>

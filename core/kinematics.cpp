@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace srw {
 
@@ -95,6 +96,20 @@ MatX toolJacobian(const Model& model, const Data& data, int arm) {
   };
   for (int c = 0; c < 6; ++c) fill(c);
   for (int body : a.bodies) fill(6 + model.bodies[body].joint);
+  return J;
+}
+
+Eigen::Matrix<double, 3, Eigen::Dynamic> pointJacobian(const Model& model, const Data& data, int body,
+                                                       const Vec3& p_I) {
+  if (body < 0 || body >= static_cast<int>(model.bodies.size()))
+    throw std::out_of_range("pointJacobian: no body " + std::to_string(body));
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, model.nv);
+  const Vec3 r = p_I - data.p_IL[0];
+  auto fill = [&](int column) {
+    J.col(column) = data.S.col(column).head<3>() + data.S.col(column).tail<3>().cross(r);
+  };
+  for (int c = 0; c < 6; ++c) fill(c);
+  for (int b = body; b > 0; b = model.bodies[b].parent) fill(6 + model.bodies[b].joint);
   return J;
 }
 

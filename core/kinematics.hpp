@@ -26,6 +26,15 @@ Eigen::Isometry3d toolPose(const Model& model, const Data& data, int arm);
 /// the arm's own joints are non-zero.
 MatX toolJacobian(const Model& model, const Data& data, int arm);
 
+/// Point Jacobian, 3 x nv: the velocity in I of the point of body `body`
+/// that is now at p_I (needs forwardKinematics) is J u. From the joint motion
+/// subspaces about O (the base centre of mass):
+///   J.col(c) = S_c.linear + S_c.angular x (p_I - O)
+/// for the base columns and the joints on the body's path to the base; zero
+/// elsewhere. The collision checker's distance gradients are built from it.
+Eigen::Matrix<double, 3, Eigen::Dynamic> pointJacobian(const Model& model, const Data& data, int body,
+                                                       const Vec3& p_I);
+
 /// Centre of mass of the whole robot in I (needs forwardKinematics) [m].
 Vec3 centerOfMass(const Model& model, const Data& data);
 
