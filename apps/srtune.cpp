@@ -63,6 +63,11 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
   TuningSettings settings = tuning_file.empty() ? TuningSettings{} : loadTuningFile(model, tuning_file);
   if (seed) settings.seed = *seed;
   validateTuningSettings(model, settings);
+  try {
+    checkTuningProblem(model, loaded.scenario, settings);
+  } catch (const TuningSettingsError& error) {
+    throw InputError(tuning_file.empty() ? scenario_file : tuning_file, error.field(), error.problem());
+  }
   Scenario scenario = loaded.scenario;
   if (settings.settling_band) scenario.analysis.settling_band = *settings.settling_band;
   if (settings.precision) scenario.analysis.precision = *settings.precision;
@@ -110,9 +115,9 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
   if (tuned) {
     // The gains file srexec reads as `controller.gains: {file: gains.yaml}`,
     // and the executor's own outputs for the tuned run (nominal case).
-    // With the shaping tuned, its fraction belongs to the gains: the file carries it.
+    // Gains tuned with shaping are meant to run shaped: the file carries it.
     const std::optional<CommandShaping> shaping =
-        settings.tune_shaping ? std::optional<CommandShaping>(result.tuned_shaping) : std::nullopt;
+        result.tuned_shaping.enabled ? std::optional<CommandShaping>(result.tuned_shaping) : std::nullopt;
     writeFileAtomically(out.file("gains.yaml"), formatGainsYaml(model, result.tuned_gains, shaping));
     Scenario tuned_scenario = scenario;
     tuned_scenario.controller.gains = result.tuned_gains;

@@ -18,7 +18,9 @@ ShapedCommand ShapedCommand::build(const Model& model, Data& data, ControlModelK
     throw std::invalid_argument("command shaping: expected " + std::to_string(n) + " control coordinates and limits");
   if (!(shaping.torque_fraction > 0.0 && shaping.torque_fraction <= 1.0))
     throw std::invalid_argument("command shaping: the torque fraction must be in (0, 1]");
-  if (shaping.intervals < 2) throw std::invalid_argument("command shaping: at least 2 intervals");
+  if (shaping.intervals < 2 || shaping.intervals > kMaxShapingIntervals)
+    throw std::invalid_argument("command shaping: intervals must be in [2, " +
+                                std::to_string(kMaxShapingIntervals) + "]");
 
   ShapedCommand command;
   command.start_ = theta_start;
@@ -50,9 +52,12 @@ ShapedCommand ShapedCommand::build(const Model& model, Data& data, ControlModelK
   for (int i = 0; i < n; ++i) {
     const bool acts = g.row(i).cwiseAbs().maxCoeff() > 1e-12 * g_scale;
     if (!acts) continue;
-    if (limits.torque[i] == 0.0)
-      throw std::invalid_argument("command shaping: actuator " + std::to_string(i) +
-                                  " is absent (limit 0) but the straight-line command needs it");
+    if (limits.torque[i] == 0.0) {
+      const std::string name =
+          i < 3 ? std::string("base torque ") + "xyz"[i] : model.bodies[model.joint_body[i - 3]].name + " torque";
+      throw std::invalid_argument("command shaping: the straight-line command needs the " + name +
+                                  ", which has no actuator (limit 0)");
+    }
     bounded = bounded || std::isfinite(limits.torque[i]);
   }
   if (!bounded)

@@ -27,17 +27,26 @@
 /// with a taken as the smallest over each interval's ends and midpoint, by
 /// exact constant-acceleration segments (sigma_dot^2 linear in sigma on
 /// each): a forward pass from rest, a backward pass to rest, their minimum.
+/// The bound holds at those grid points; in between, Mc's variation over one
+/// interval can exceed it slightly (0.4 % at most on the paper manoeuvre
+/// with N = 200).
 ///
-/// What it neglects: the Coriolis and centripetal terms and, with the
-/// paper's control model, the base translation (control_model.hpp); the
-/// feedback absorbs them from the remaining (1 - f) of the limits. The
-/// attitude part of Delta is the wrapped difference (roll and yaw take the
-/// short way round). The start is taken at rest whatever the initial rates.
+/// What it neglects: the velocity terms (Coriolis and centripetal, i.e.
+/// Mc_dot Theta_dot) and, with the paper's control model, the base
+/// translation (control_model.hpp), exactly as the law's feed-forward does;
+/// the feedback has the remaining (1 - f) of the limits for them. So the
+/// command is what the *control model* can do, not a motion of the plant:
+/// its duration is no bound on the plant's settling time. Where Mc varies
+/// much along the path it can be shorter than the base axes' angular-
+/// momentum bound (control/tuning/settling_bound.hpp), which the plant
+/// cannot beat: the plant then needs more base torque than f T_max at some
+/// point, and f < 1 is needed for more than the feedback. The attitude part
+/// of Delta is the wrapped difference (roll and yaw take the short way
+/// round); the command itself is not wrapped (it may run past +-pi). The
+/// start is taken at rest whatever the initial rates.
 ///
-/// Along this straight line the command's duration is at least the
-/// per-axis figure of control/tuning/settling_bound.hpp for f = 1 (that
-/// figure relaxes every coordinate but one), and equals it when one
-/// actuator is the binding one all along.
+/// Torque rate limits are not modelled (the feed-forward steps at the start,
+/// the switch and the end); the executor refuses shaping with rate limits.
 #include <vector>
 
 #include "control/control_model.hpp"
@@ -45,6 +54,9 @@
 #include "core/model.hpp"
 
 namespace srw {
+
+/// Largest grid accepted for the path parameter (2N + 1 mass matrices).
+constexpr int kMaxShapingIntervals = 100000;
 
 /// How the controller shapes a set-point (a scenario's `controller.shaping`).
 struct CommandShaping {
@@ -60,9 +72,10 @@ class ShapedCommand {
  public:
   /// Builds the command from Theta_0 to Theta_target for the control model
   /// `kind` and the actuator limits. Throws std::invalid_argument when
-  /// shaping is impossible: f outside (0, 1], fewer than 1 interval, sizes
-  /// that do not match the model, or an actuator that must act (g_i != 0)
-  /// without a finite positive limit. Uses `data` as workspace.
+  /// shaping is impossible: f outside (0, 1], fewer than 2 or more than
+  /// kMaxShapingIntervals intervals, sizes that do not match the model, an
+  /// actuator that must act (g_i != 0) with limit 0, or no finite limit on
+  /// any actuator that acts. Uses `data` as workspace.
   static ShapedCommand build(const Model& model, Data& data, ControlModelKind kind, const VecX& theta_start,
                              const VecX& theta_target, const ActuatorLimits& limits, const CommandShaping& shaping);
 

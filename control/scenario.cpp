@@ -170,7 +170,8 @@ CommandShaping readCommandShaping(const YamlField& field) {
   }
   if (auto intervals = field.optional("intervals")) {
     shaping.intervals = intervals->integer();
-    if (shaping.intervals < 2) intervals->fail("must be at least 2");
+    if (shaping.intervals < 2 || shaping.intervals > kMaxShapingIntervals)
+      intervals->fail("must be in [2, " + std::to_string(kMaxShapingIntervals) + "]");
   }
   return shaping;
 }
@@ -280,9 +281,13 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
     gains.allowOnly({"file"});
     const GainsFile file = loadGainsFile(model, resolvePath(file_name, gains["file"].string()));
     control.gains = file.gains;
-    if (file.shaping) {
-      if (auto own = controller.optional("shaping")) own->fail("also given by the gains file " + gains["file"].string());
-      control.shaping = *file.shaping;
+    if (file.shaping) control.shaping = *file.shaping;
+    // The gains were tuned with that shaping: a scenario may repeat it, not change it.
+    if (auto own = controller.optional("shaping"); own && file.shaping) {
+      const CommandShaping mine = readCommandShaping(*own);
+      if (mine.enabled != file.shaping->enabled || mine.torque_fraction != file.shaping->torque_fraction ||
+          mine.intervals != file.shaping->intervals)
+        own->fail("differs from the shaping the gains file " + gains["file"].string() + " was tuned with");
     }
   } else {
     gains.allowOnly({"K", "Lambda"});

@@ -27,7 +27,8 @@
 ///         joints: 50                       # [N m] number | robot | {all_arms: [..]} | [[arm 1..], ..]
 ///       torque_rate_limits: none           # optional, same form as torque_limits [N m/s]
 ///       shaping: none                      # or {torque_fraction: 0.8, intervals: 200}: track the
-///                                          # limits' time-optimal command to the set-point (command_shaping.hpp)
+///                                          # limits' time-optimal command to the set-point (command_shaping.hpp;
+///                                          # needs every actuator limited and no rate limits)
 ///     simulation:
 ///       duration: 40                       # [s]
 ///       plant: full                        # or control_model
@@ -41,9 +42,9 @@
 ///       sign_change_deadband: 1e-6         # [N m]
 ///
 /// A gains file (`srw-gains/1`) holds `K`, optional `Lambda` and optional
-/// `shaping` (the command shaping tuned with the gains, same form as in a
-/// scenario); a scenario that reads a gains file with `shaping` must not
-/// give its own.
+/// `shaping` (the command shaping the gains were tuned with, same form as in
+/// a scenario); a scenario that reads a gains file with `shaping` may repeat
+/// it but not give a different one.
 ///
 /// A gain matrix (K, Lambda) is one of: a number (times identity);
 /// `{diagonal: [3 + nj values]}`; `{base: number | [3], joints: number |

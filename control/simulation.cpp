@@ -270,9 +270,22 @@ void validateScenario(const Model& model, const Scenario& scenario) {
       throw ScenarioError("controller.shaping", "needs a controlled base attitude (base_attitude: controlled)");
     if (!(shaping.torque_fraction > 0.0 && shaping.torque_fraction <= 1.0))
       throw ScenarioError("controller.shaping.torque_fraction", "must be in (0, 1]");
-    if (shaping.intervals < 2) throw ScenarioError("controller.shaping.intervals", "must be at least 2");
+    if (shaping.intervals < 2 || shaping.intervals > kMaxShapingIntervals)
+      throw ScenarioError("controller.shaping.intervals",
+                          "must be in [2, " + std::to_string(kMaxShapingIntervals) + "]");
     if (!limits.hasTorqueLimits())
       throw ScenarioError("controller.shaping", "needs torque limits (it shapes the command to them)");
+    // A straight-line command moves every coordinate, and through the
+    // coupling of Mc every actuator has to act.
+    const std::vector<std::string> names = actuatorNames(model);
+    for (int i = 0; i < n; ++i)
+      if (limits.torque[i] == 0.0)
+        throw ScenarioError("controller.torque_limits",
+                            "shaping needs every actuator, and " + names[i] + " has none (limit 0)");
+    // The command's feed-forward steps at the start, the switch and the end;
+    // a rate limiter would cut those steps and the command would not be followed.
+    if (limits.hasRateLimits())
+      throw ScenarioError("controller.shaping", "does not model torque_rate_limits; use one or the other");
   }
   const AnalysisSettings& analysis = scenario.analysis;
   if (!(analysis.settling_band > 0.0)) throw ScenarioError("analysis.settling_band", "must be positive");

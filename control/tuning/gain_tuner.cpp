@@ -47,17 +47,31 @@ const char* resultName(nlopt::result result) {
   }
 }
 
-// Runs fn(i) for i in [0, count) on up to `threads` threads.
+// Runs fn(i) for i in [0, count) on up to `threads` threads. The first
+// exception any call throws is rethrown here once every thread has joined
+// (an exception leaving a thread, or the caller with threads still
+// joinable, would terminate the process).
 template <typename Function>
 void parallelFor(int count, int threads, const Function& fn) {
   std::atomic<int> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
   auto worker = [&] {
-    for (int i = next++; i < count; i = next++) fn(i);
+    for (int i = next++; i < count; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = count;  // the others stop at their next item
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 // The search state every chain shares: the clock, the progress counters.
@@ -355,11 +369,28 @@ double automaticHorizon(double initial_settling_time, double duration) {
   return std::min(duration, 1.25 * initial_settling_time + 1.0);
 }
 
+void checkTuningProblem(const Model& model, const Scenario& scenario, const TuningSettings& settings) {
+  if (!settings.tune_shaping) return;
+  const GainParameterization parameters(model, settings, scenario.controller.gains, scenario.controller.shaping);
+  Scenario shaped = scenario;
+  shaped.controller.shaping = parameters.shaping(parameters.initialPoint());
+  for (const TuningCase& c : tuningCases(model, scenario, settings)) {
+    shaped.initial_state = c.initial_state;
+    try {
+      validateScenario(model, shaped);
+    } catch (const ScenarioError& error) {
+      throw TuningSettingsError("parameters.shaping",
+                                "the scenario cannot be shaped (" + c.name + ": " + error.what() + ")");
+    }
+  }
+}
+
 TuningResult tuneGains(const Model& model, const Scenario& input, const TuningSettings& settings,
                        const TuningOptions& options) {
   const Clock::time_point start = Clock::now();
   validateScenario(model, input);
   validateTuningSettings(model, settings);
+  checkTuningProblem(model, input, settings);
   Scenario scenario = input;  // the full-duration scenario, with the tuning's band and precision
   if (settings.settling_band) scenario.analysis.settling_band = *settings.settling_band;
   if (settings.precision) scenario.analysis.precision = *settings.precision;

@@ -125,9 +125,16 @@ struct TuningResult {
 
 const char* tuningStatusName(TuningResult::Status status);
 
+/// Checks what the settings alone cannot: with `shaping: tuned`, that every
+/// case of the scenario can be shaped (a set-point, a controlled attitude,
+/// torque limits on every actuator, no rate limits: simulation.hpp). Throws
+/// TuningSettingsError naming `parameters.shaping`, so that a search is not
+/// spent on runs that all fail.
+void checkTuningProblem(const Model& model, const Scenario& scenario, const TuningSettings& settings);
+
 /// Tunes the gains of `scenario` (its gains are the start point). Misuse (an
-/// invalid scenario or settings) throws std::invalid_argument; what happens
-/// in the search is the result's status.
+/// invalid scenario or settings, checkTuningProblem) throws
+/// std::invalid_argument; what happens in the search is the result's status.
 TuningResult tuneGains(const Model& model, const Scenario& scenario, const TuningSettings& settings,
                        const TuningOptions& options = {});
 

@@ -112,7 +112,10 @@ const BadScenario kBadScenarios[] = {
     {"bad_trajectory_wrong_column_count.yaml", "line 4", "fields", "wrong_column_count.csv"},
     {"bad_shaping_fraction.yaml", "controller.shaping.torque_fraction", "(0, 1]"},
     {"bad_shaping_trajectory.yaml", "controller.shaping", "trajectory"},
-    {"bad_shaping_twice.yaml", "controller.shaping", "also given by the gains file"},
+    {"bad_shaping_twice.yaml", "controller.shaping", "differs from the shaping the gains file"},
+    {"bad_shaping_rate_limits.yaml", "controller.shaping", "torque_rate_limits"},
+    {"bad_shaping_absent_actuator.yaml", "controller.torque_limits", "base_torque_y has none"},
+    {"bad_shaping_intervals.yaml", "controller.shaping.intervals", "[2, 100000]"},
     {"bad_shaping_free_base.yaml", "controller.shaping", "controlled base attitude"},
 };
 
