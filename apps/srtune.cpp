@@ -146,9 +146,10 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
       std::printf("srtune: command shaping: torque fraction %.3f, command %.3f s\n",
                   result.tuned_shaping.torque_fraction, result.tuned_runs.front().command_duration);
     if (bounds.per_axis.available)
-      std::printf("srtune: physical limit: per-axis figure %.3f s (%s; base axes %.3f s); tuned / bound = %.2f\n",
-                  bounds.per_axis.time, bounds.per_axis.axes[bounds.per_axis.limiting_axis].name.c_str(),
-                  bounds.per_axis.base_time, ratio);
+      std::printf("srtune: physical limit: per-axis figure %.3f s (%s); tuned / figure = %.2f; base axes' momentum "
+                  "bound %.3f s; tuned / bound = %.2f\n",
+                  bounds.per_axis.time, bounds.per_axis.axes[bounds.per_axis.limiting_axis].name.c_str(), ratio,
+                  bounds.per_axis.base_time, result.tuned_settling_time / bounds.per_axis.base_time);
     if (bounds.time_optimal.attempted)
       std::printf("srtune: time-optimal manoeuvre (Ipopt): %.3f s (%s; torques between the nodes up to %.2f x the "
                   "limits)\n", bounds.time_optimal.time, bounds.time_optimal.status.c_str(),

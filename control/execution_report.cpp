@@ -240,7 +240,7 @@ std::vector<PlotFile> plotFiles(const Model& model, int arm) {
           {"base_torque.png", "base torque (paper fig. 4)"},
           {a + "_joint_torques.png", "joint torques of " + a + " (paper fig. 5)"},
           {"lyapunov.png", "Lyapunov function V(t), log scale"},
-          {"error_log.png", "tracking errors, log scale"}};
+          {"error_log.png", "errors from the reference, log scale"}};
 }
 
 std::string plotScript(const Model& model, const Scenario& scenario, const std::string& directory,
@@ -250,7 +250,10 @@ std::string plotScript(const Model& model, const Scenario& scenario, const std::
   const Arm& arm = model.arms.at(arm_index);
   const std::vector<PlotFile> files = plotFiles(model, arm_index);
   const ActuatorLimits& limits = scenario.controller.limits;
-  const std::string title_prefix = scenario.name + ": ";
+  // Enhanced text would take the '_' of a name like paper_tuned as a subscript.
+  std::string title_prefix;
+  for (char c : scenario.name) title_prefix += c == '_' ? std::string("\\_") : std::string(1, c);
+  title_prefix += ": ";
 
   // gnuplot re-reads the data file for every curve; the history is wide, so
   // the columns the plots use are read once into in-memory datablocks
@@ -259,6 +262,7 @@ std::string plotScript(const Model& model, const Scenario& scenario, const std::
     int csv_column;
     std::string expression;  // '@' stands for the column
     std::string title;
+    std::string style = "with lines";
   };
   std::vector<int> needed;
   auto use = [&](int csv_column) {
@@ -275,6 +279,23 @@ std::string plotScript(const Model& model, const Scenario& scenario, const std::
   for (int j : {0, 2, 4})
     if (j < static_cast<int>(arm.bodies.size()))
       plots[1].push_back({column.coordinate(3 + arm.first_joint + j), "$@*rad2deg", "joint " + std::to_string(j + 1)});
+  // With shaping the law tracks a command, not the set-point: draw it dashed
+  // beside each angle, in the same colour.
+  if (scenario.controller.shaping.enabled) {
+    for (int p : {0, 1}) {
+      std::vector<Curve> with_commands;
+      for (std::size_t c = 0; c < plots[p].size(); ++c) {
+        Curve measured = plots[p][c], command = measured;
+        measured.style = "with lines lc " + std::to_string(c + 1);
+        command.csv_column = measured.csv_column + 2;  // <name>_ref_rad
+        command.title = measured.title + " command";
+        command.style = "with lines dt 2 lc " + std::to_string(c + 1);
+        with_commands.push_back(measured);
+        with_commands.push_back(command);
+      }
+      plots[p] = with_commands;
+    }
+  }
   double joint_limit = 0.0;
   for (std::size_t j = 0; j < arm.bodies.size(); ++j) {
     const int i = 3 + arm.first_joint + static_cast<int>(j);
@@ -300,7 +321,8 @@ std::string plotScript(const Model& model, const Scenario& scenario, const std::
     const std::size_t k = std::find(needed.begin(), needed.end(), curve.csv_column) - needed.begin();
     std::string expression = curve.expression;
     expression.replace(expression.find('@'), 1, std::to_string(2 + k % kPerBlock));
-    return "$D" + std::to_string(k / kPerBlock) + " using 1:(" + expression + ") with lines title '" + curve.title + "'";
+    return "$D" + std::to_string(k / kPerBlock) + " using 1:(" + expression + ") " + curve.style + " title '" +
+           curve.title + "'";
   };
   auto plotCommand = [&](const std::vector<Curve>& curves, const std::string& extra) {
     std::string command = "plot ";
@@ -340,7 +362,9 @@ std::string plotScript(const Model& model, const Scenario& scenario, const std::
   char precision[160];
   std::snprintf(precision, sizeof precision, ", %.6g with lines dt 2 lc rgb 'gray40' title 'precision %.3g rad'",
                 scenario.analysis.precision, scenario.analysis.precision);
-  s += output(5, "tracking errors |e| = |{/Symbol Q}_d - {/Symbol Q}|", "|error| [rad]") +
+  s += output(5, scenario.controller.shaping.enabled ? "errors from the set-point (the law tracks the shaped command)"
+                                                      : "tracking errors |e| = |{/Symbol Q}_d - {/Symbol Q}|",
+              "|error| [rad]") +
        plotCommand(plots[5], precision);
   s += "unset logscale y\nset format y '%g'\n";
   return s;

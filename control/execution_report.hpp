@@ -12,7 +12,9 @@ namespace srw {
 
 /// The time history, one row per recorded instant (SI units in the column
 /// names): time_s; per control coordinate `<name>_rad`, `<name>_rate_rad_s`,
-/// `<name>_ref_rad`, `<name>_error_rad`; per actuator `<name>_cmd_Nm`
+/// `<name>_ref_rad` (what the law tracks: the shaped command when shaping is
+/// on, not wrapped), `<name>_error_rad` (the scenario's reference, i.e. the
+/// set-point when shaping, minus Theta; attitude wrapped); per actuator `<name>_cmd_Nm`
 /// (commanded) and `<name>_Nm` (applied); `V` (1/2 s^T K s, rad^2/s^3);
 /// `max_attitude_error_rad` and per arm `<arm>_max_error_rad`; linear
 /// momentum, angular momentum about the centre of mass and external angular

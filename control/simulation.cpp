@@ -192,9 +192,9 @@ class ClosedLoop {
   TrackingReference reference_, reference_scratch_;
   TrackingLawOutput law_;
   std::optional<ShapedCommand> shaped_;  // the command the law tracks, when shaping is on
-  VecX objective_;           // the scenario's reference, with shaping
+  VecX objective_;           // the set-point (set only when shaping)
   VecX reference_position_;  // Theta_d
-  VecX error_;  // e = Theta_d - Theta, as reported (the law's own, or with the attitude when it is free)
+  VecX error_;  // as reported: the law's e = Theta_d - Theta, or from the set-point (shaping), or with a free attitude
   VecX theta_, theta_dot_, commanded_, applied_, previous_applied_, Tc_applied_, Q_;
   VecX q_scratch_, u_scratch_;
   long evaluations_ = 0, model_updates_ = 0;

@@ -12,7 +12,11 @@
 /// torques), saturates and rate-limits them, and holds the result over
 /// [t_k, t_k+1) (zero-order hold) while the integrator advances the plant.
 /// With period 0 the law is evaluated continuously, inside every right-hand-
-/// side evaluation (for checks against the continuous-time theory).
+/// side evaluation (for checks against the continuous-time theory). With
+/// command shaping (command_shaping.hpp) the command is built once, from the
+/// measured Theta(0) taken at rest, and the law tracks it; errors, settling
+/// and precision are still measured from the set-point, while the Lyapunov
+/// function is the law's (its tracking error, so V(0) = 0 from rest).
 ///
 /// Plants.
 /// - FullNonlinear: the Kane model (core/dynamics.hpp, forwardDynamics), base
@@ -128,7 +132,7 @@ struct HistorySample {
   double time = 0.0;
   VecX theta, theta_dot;     ///< control coordinates and rates
   VecX reference;            ///< Theta_d, what the law tracks (the shaped command when shaping is on)
-  VecX error;                ///< the scenario's reference (set-point or trajectory) minus Theta
+  VecX error;                ///< the scenario's reference (set-point or trajectory) minus Theta, attitude wrapped to (-pi, pi]
   VecX commanded, applied;   ///< actuator torques [T_B; tau] before and after the limits
   double V = 0.0;            ///< 1/2 s^T K s
   Vec3 linear_momentum = Vec3::Constant(kNotANumber);   ///< [kg m/s], I (full plant only)

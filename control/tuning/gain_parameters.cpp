@@ -80,7 +80,7 @@ CommandShaping GainParameterization::shaping(const std::vector<double>& x) const
   CommandShaping shaping = base_shaping_;
   for (std::size_t p = 0; p < parameters_.size(); ++p)
     if (parameters_[p].target == GainParameter::Target::TorqueFraction)
-      shaping.torque_fraction = std::min(1.0, std::exp(x[p]));  // exp(ln 1) may round above 1
+      shaping.torque_fraction = std::min(1.0, std::exp(x[p]));  // a point probed past the upper bound
   return shaping;
 }
 

@@ -1,6 +1,8 @@
 # Tuned by: srtune data/scenarios/paper.yaml --tuning data/tuning/paper_shaped.yaml --output DIR --seed 1
-# (K and Lambda grouped, command shaping tuned: 21 parameters): settles the paper manoeuvre to 1e-3 rad in
-# 4.350 s (defaults: 10.27 s; per-axis physical limit 3.493 s). Read by data/scenarios/paper_tuned.yaml.
+# (K and Lambda grouped, command shaping tuned: 21 parameters; 1569 evaluations, 40 s on two cores):
+# settles the paper manoeuvre to 1e-3 rad in 4.350 s (defaults: 10.27 s), 1.39 x the base axes'
+# angular-momentum bound (3.135 s) and 1.25 x the per-axis figure (3.493 s, a joint's estimate).
+# Read by data/scenarios/paper_tuned.yaml.
 # Gains of the tracking law Tc = Mc (K e_dot + Lambda s + Theta_d_dd), s = e_dot + K e [1/s].
 # Coordinate order: base_roll base_pitch base_yaw arm1/link1 arm1/link2 arm1/link3 arm1/link4 arm1/link5 arm1/link6 arm1/link7 arm2/link1 arm2/link2 arm2/link3 arm2/link4 arm2/link5 arm2/link6 arm2/link7 arm3/link1 arm3/link2 arm3/link3 arm3/link4 arm3/link5 arm3/link6 arm3/link7
 format: srw-gains/1

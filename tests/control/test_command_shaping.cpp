@@ -12,6 +12,8 @@
 #include "control/control_model.hpp"
 #include "control/scenario.hpp"
 #include "control/simulation.hpp"
+#include "core/dynamics.hpp"
+#include "core/rotation.hpp"
 
 namespace srw {
 namespace {
@@ -35,16 +37,22 @@ VecX targetOf(const Scenario& scenario) {
   return target.position;
 }
 
-// max_i |A Mc(Theta_d) Theta_d_dd|_i / T_max,i at time t, computed here.
-double feedForwardFraction(const Model& model, Data& data, ControlModelKind kind, const ActuatorLimits& limits,
+// max_i |T_i| / T_max,i of the feed-forward actuator torques at the command's
+// instant, from core's mass matrix directly (not through the control model's
+// mapping): with the base translation locked (the paper's control model) and
+// the velocity terms neglected, the torques on the rotation and the joints
+// are M_rr nu_dot with nu_dot = [E(roll, pitch) rpy_dd; joint accelerations]
+// (w_IB_B = E rpy_dot), i.e. [T_B; tau] = M_rr B Theta_d_dd.
+double feedForwardFraction(const Model& model, Data& data, const ActuatorLimits& limits,
                            const TrackingReference& command) {
   const int n = 3 + model.nj;
-  VecX q(model.nq), u(model.nv), actuator(n);
+  VecX q(model.nq), u(model.nv);
   plantStateFromControlState(model, command.position, VecX::Zero(n), Vec3::Zero(), Vec3::Zero(), q, u);
-  MatX Mc;
-  controlMassMatrix(model, data, q, kind, Mc);
-  const VecX Tc = Mc * command.acceleration;
-  actuatorTorquesFromControlTorque(command.position.head<3>(), Tc, actuator);
+  const MatX M = massMatrix(model, data, q);
+  VecX nu_dot(n);
+  nu_dot.head<3>() = angularVelocityFromAngleRates(command.position.head<3>()) * command.acceleration.head<3>();
+  nu_dot.tail(model.nj) = command.acceleration.tail(model.nj);
+  const VecX actuator = M.bottomRightCorner(n, n) * nu_dot;
   double fraction = 0.0;
   for (int i = 0; i < n; ++i) fraction = std::max(fraction, std::abs(actuator[i]) / limits.torque[i]);
   return fraction;
@@ -61,7 +69,6 @@ TEST(CommandShaping, TheFeedForwardStaysWithinTheFractionAndRidesIt) {
   const ShapedCommand command = ShapedCommand::build(model, data, ControlModelKind::Paper, start, target,
                                                      scenario.controller.limits, shaping);
   ASSERT_GT(command.duration(), 1.0);
-  EXPECT_LE(command.peakTorqueFraction(), 0.8 * (1 + 1e-12));
 
   TrackingReference at;
   command.evaluate(0.0, at);
@@ -79,7 +86,7 @@ TEST(CommandShaping, TheFeedForwardStaysWithinTheFractionAndRidesIt) {
   double worst = 0.0;
   for (int k = 1; k < samples; ++k) {
     command.evaluate(command.duration() * k / samples, at);
-    const double fraction = feedForwardFraction(model, data, ControlModelKind::Paper, scenario.controller.limits, at);
+    const double fraction = feedForwardFraction(model, data, scenario.controller.limits, at);
     worst = std::max(worst, fraction);
     if (fraction > 0.8 * 0.97) ++riding;
   }
@@ -149,8 +156,8 @@ TEST(CommandShaping, DurationScalesAsOneOverTheSquareRootOfTheFraction) {
       ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, scenario.controller.limits, shaping)
           .duration();
   EXPECT_NEAR(quarter / full, 2.0, 1e-12);
-  // A finer grid changes the duration by little, and only upwards or downwards
-  // by the grid's sampling of Mc: the grid is a discretisation, not the answer.
+  // The grid is a discretisation: 4 times finer changes the duration by
+  // Mc's variation over an interval, well under a percent.
   shaping.torque_fraction = 1.0;
   shaping.intervals = 800;
   const double fine =
@@ -190,6 +197,62 @@ TEST(CommandShaping, AStartOnTargetIsAnEmptyCommandAndBadSettingsThrow) {
   const ActuatorLimits unlimited = unlimitedActuators(3 + model.nj);
   EXPECT_THROW(ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, unlimited, shaping),
                std::invalid_argument);
+}
+
+// Roll and yaw wrap: from yaw 179 deg to -179 deg the command takes the 2 deg
+// the short way round, exactly as long as from 0 to 2 deg (Mc does not
+// depend on yaw), and the reported error is the 2 deg.
+TEST(CommandShaping, AttitudeTakesTheShortWayRound) {
+  const Model& model = paper().model;
+  const ActuatorLimits& limits = paper().scenario.controller.limits;
+  Data data(model);
+  CommandShaping shaping;
+  shaping.enabled = true;
+  VecX start = startOf(paper().scenario, model);
+  start.head<3>() << 0.0, 0.0, 179.0 * kDegree;
+  VecX target = start;
+  target[2] = -179.0 * kDegree;
+  const ShapedCommand wrapped = ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, limits, shaping);
+  VecX near_start = start, near_target = start;
+  near_start[2] = 0.0;
+  near_target[2] = 2.0 * kDegree;
+  const ShapedCommand plain =
+      ShapedCommand::build(model, data, ControlModelKind::Paper, near_start, near_target, limits, shaping);
+  EXPECT_NEAR(wrapped.duration(), plain.duration(), 1e-9 * plain.duration());
+  TrackingReference end;
+  wrapped.evaluate(wrapped.duration(), end);
+  EXPECT_NEAR(end.position[2], 181.0 * kDegree, 1e-12);  // the command itself is not wrapped
+
+  Scenario scenario = paper().scenario;
+  scenario.initial_state.q = VecX::Zero(model.nq);
+  scenario.initial_state.q.segment<4>(3) = quaternionFromRotation(rotationFromRollPitchYaw(start.head<3>()));
+  scenario.initial_state.q.tail(model.nj) = start.tail(model.nj);
+  VecX setpoint = start;
+  setpoint[2] = -179.0 * kDegree;
+  scenario.reference = Reference::setpoint(setpoint);
+  scenario.simulation.plant = PlantKind::ControlModel;
+  scenario.simulation.duration = 8.0;
+  scenario.controller.shaping = shaping;
+  scenario.controller.gains = uniformGains(3 + model.nj, 4.0, 4.0);
+  const SimulationResult result = simulate(model, scenario);
+  ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
+  EXPECT_NEAR(result.coordinates[2].initial_error, 2.0 * kDegree, 1e-12);
+  EXPECT_NEAR(result.command_duration, wrapped.duration(), 1e-12);
+  EXPECT_LE(result.settling_time, wrapped.duration() + 0.05);
+  EXPECT_LT(result.coordinates[2].final_error, 1e-9);
+}
+
+TEST(CommandShapingClosedLoop, AStartOnTheSetPointIsSettledFromTheStart) {
+  const Model& model = paper().model;
+  Scenario scenario = paper().scenario;
+  scenario.reference = Reference::setpoint(startOf(scenario, model));
+  scenario.controller.shaping.enabled = true;
+  scenario.simulation.duration = 1.0;
+  const SimulationResult result = simulate(model, scenario);
+  ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
+  EXPECT_EQ(result.command_duration, 0.0);
+  EXPECT_EQ(result.settling_time, 0.0);  // never outside the band
+  EXPECT_LT(result.max_final_error, 1e-9);
 }
 
 // On the control model as plant the feed-forward is the plant's own inverse

@@ -81,9 +81,10 @@ TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSr
   // The shipped tuning (K, Lambda and the command shaping's torque fraction)
   // with a budget that keeps the test short.
   std::string tuning = readFile(SRW_DATA_DIR "/tuning/paper_shaped.yaml");
-  // (an evaluation budget, so the run repeats: the clock must not bind).
+  // (an evaluation budget, so the run repeats: the clock must not bind even
+  // on a loaded machine).
   tuning.replace(tuning.find("max_evaluations: 1600"), 21, "max_evaluations: 1000");
-  tuning.replace(tuning.find("max_wall_time: 50"), 17, "max_wall_time: 90");
+  tuning.replace(tuning.find("max_wall_time: 600"), 18, "max_wall_time: 900");
   const std::string tuning_file = write("tuning.yaml", tuning);
   const fs::path output = directory_ / "tuned";
   const RunResult r = run(kSrtune, {kPaper, "--tuning", tuning_file, "--output", output.string(), "--seed", "3"});
@@ -108,12 +109,20 @@ TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSr
   EXPECT_GT(report["search"]["evaluations"].get<int>(), 0);
   EXPECT_GT(report["search"]["evaluations_per_second"].get<double>(), 0.0);
   EXPECT_TRUE(report["budget_limited"].is_boolean());
-  // Against the physical limit: a lower bound is never beaten, and the
-  // issue's requirement (1.5; goal 1.3) holds even with this small budget.
+  // Against the physical limit: the issue's requirement (1.5; goal 1.3) holds
+  // with this budget against both figures, the per-axis one (its largest entry
+  // is a joint's estimate) and the base axes' angular-momentum bound, which no
+  // manoeuvre along such a path can beat.
   const double bound = report["bound"]["per_axis"]["time_s"], ratio = report["bound"]["tuned_over_per_axis_bound"];
   EXPECT_NEAR(ratio, tuned / bound, 1e-12);
   EXPECT_GE(ratio, 1.0);
   EXPECT_LE(ratio, 1.5);
+  const double base_bound = report["bound"]["per_axis"]["base_axes_time_s"];
+  const double base_ratio = report["bound"]["tuned_over_base_axes_bound"];
+  EXPECT_NEAR(base_ratio, tuned / base_bound, 1e-12);
+  EXPECT_GE(base_ratio, 1.0);
+  EXPECT_LE(base_ratio, 1.5);
+  RecordProperty("tuned_over_base_axes_bound", std::to_string(base_ratio));
   EXPECT_LE(report["tuned"]["sign_changes_max_per_actuator"].get<int>(), 8);
   const json& shaping = report["tuned"]["shaping"];
   ASSERT_TRUE(shaping.is_object()) << shaping;
@@ -158,6 +167,18 @@ TEST_F(SrtuneCli, AnUnknownAlgorithmIsBadInput) {
   expectBadInput({kPaper, "--tuning", write("t.yaml", "search: {local: LN_NEWUOA_FAST}\n")},
                  "search.local: unknown algorithm 'LN_NEWUOA_FAST'");
   expectBadInput({kPaper, "--tuning", write("t.yaml", "search: {global: direct}\n")}, "search.global");
+}
+
+TEST_F(SrtuneCli, TuningTheShapingOfAScenarioThatCannotBeShapedIsRefusedBeforeTheSearch) {
+  // A free-floating base has no base actuator: no straight-line command can be
+  // shaped to its limits. Refused at once, naming the tuning file and key, in
+  // the robust mode too (several cases run in parallel there).
+  const std::string tuning = write("t.yaml", "parameters: {shaping: tuned}\n");
+  expectBadInput({SRW_DATA_DIR "/scenarios/free_floating.yaml", "--tuning", tuning}, "parameters.shaping");
+  expectBadInput({SRW_DATA_DIR "/scenarios/free_floating.yaml", "--tuning", tuning}, tuning);
+  const std::string robust =
+      write("r.yaml", "parameters: {shaping: tuned}\nrobust: {dispersion: {count: 3, seed: 2}}\n");
+  expectBadInput({SRW_DATA_DIR "/scenarios/free_floating.yaml", "--tuning", robust}, "cannot be shaped");
 }
 
 TEST_F(SrtuneCli, AManoeuvreTheLimitsCannotSettleWithinTheDurationIsRefused) {

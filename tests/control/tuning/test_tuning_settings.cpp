@@ -165,7 +165,9 @@ TEST_F(TuningFileTest, TunedShapingAddsTheTorqueFractionAsOneLogParameter) {
   // The fraction does not leak into the gains.
   EXPECT_LT((p.gains(x).K - 3.0 * MatX::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_EQ(p.gains(x).Lambda, MatX::Identity(n, n));
-  EXPECT_NEAR(p.shaping({0.0, std::log(1.0)}).torque_fraction, 1.0, 0.0);
+  // A point just outside the box (NLopt's local methods may probe there)
+  // still gives a fraction the executor accepts.
+  EXPECT_EQ(p.shaping({0.0, 1e-12}).torque_fraction, 1.0);
 }
 
 TEST(GainParameters, GroupedSharesOneGainPerBaseAxisAndPerJointIndexOverTheArms) {
