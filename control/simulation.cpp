@@ -401,7 +401,7 @@ SimulationResult simulate(const Model& model, const Scenario& scenario, const Ru
 
       HistorySample sample;
       const bool record = options.record_history && (k % output_every == 0 || k == steps);
-      if (full) {
+      if (full && options.conservation_checks) {
         const auto q = y.head(model.nq);
         const auto u = y.segment(model.nq, model.nv);
         const Momentum h_now = momentum(model, bookkeeping, q, u);
@@ -425,8 +425,10 @@ SimulationResult simulate(const Model& model, const Scenario& scenario, const Ru
           sample.base_position = q.head<3>();
           sample.kinetic_energy = kineticEnergy(model, bookkeeping, q, u);
         }
-      } else if (record) {
+      } else if (record && !full) {
         sample.kinetic_energy = 0.5 * loop.theta_dot_.dot(loop.Mc_ * loop.theta_dot_);
+      } else if (record) {
+        sample.kinetic_energy = kNotANumber;  // full plant, bookkeeping off
       }
       if (record) {
         sample.time = t;

@@ -123,6 +123,10 @@ void validateScenario(const Model& model, const Scenario& scenario);
 /// Options of one call that do not change the physics.
 struct RunOptions {
   bool record_history = true;
+  /// false: skip the momentum bookkeeping of the full plant (the drift
+  /// figures and the history's momenta stay NaN). The tuner, which never
+  /// reads them, saves a momentum evaluation per control instant.
+  bool conservation_checks = true;
   /// Called at every control instant with the simulated time; keep it cheap.
   std::function<void(double time)> progress;
 };

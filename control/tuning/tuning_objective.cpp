@@ -159,6 +159,7 @@ GainEvaluation evaluateGains(const Model& model, const TuningProblem& problem, c
   scenario.controller.shaping = shaping;
   RunOptions options;
   options.record_history = true;  // sampled every sample_interval, for the surrogate and the overshoot
+  options.conservation_checks = false;
   GainEvaluation worst;
   for (std::size_t c = 0; c < problem.cases.size(); ++c) {
     scenario.initial_state = problem.cases[c].initial_state;

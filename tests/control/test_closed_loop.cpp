@@ -330,5 +330,28 @@ TEST(Executor, RejectsAnInvalidScenario) {
   EXPECT_THROW(simulate(paper().model, scenario), ScenarioError);
 }
 
+// The tuner switches the momentum bookkeeping off: the run itself must not
+// change (the bookkeeping only reads the state), and what it would have
+// reported is absent rather than zero.
+TEST(Executor, SkippingTheConservationBookkeepingChangesNothingButItsFigures) {
+  Scenario scenario = paper().scenario;
+  scenario.simulation.duration = 4.0;
+  RunOptions with, without;
+  without.conservation_checks = false;
+  const SimulationResult a = simulate(paper().model, scenario, with);
+  const SimulationResult b = simulate(paper().model, scenario, without);
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t k = 0; k < a.history.size(); ++k) {
+    EXPECT_EQ(a.history[k].theta, b.history[k].theta);
+    EXPECT_EQ(a.history[k].applied, b.history[k].applied);
+  }
+  EXPECT_EQ(a.max_final_error, b.max_final_error);
+  EXPECT_TRUE(std::isfinite(a.linear_momentum_drift));
+  EXPECT_TRUE(std::isnan(b.linear_momentum_drift));
+  EXPECT_TRUE(std::isnan(b.angular_momentum_drift));
+  EXPECT_TRUE(std::isnan(b.history.back().kinetic_energy));
+  EXPECT_TRUE(std::isnan(b.history.back().linear_momentum[0]));
+}
+
 }  // namespace
 }  // namespace srw
