@@ -60,13 +60,19 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
          std::optional<unsigned> seed, bool quiet) {
   const LoadedScenario loaded = loadScenarioFile(scenario_file);
   const Model& model = loaded.model;
-  TuningSettings settings = tuning_file.empty() ? TuningSettings{} : loadTuningFile(model, tuning_file);
+  // --tuning, else the scenario's own `tuning:` section, else the defaults.
+  const std::optional<TuningSettings> section = loadScenarioTuningSection(model, scenario_file);
+  if (section && !tuning_file.empty() && !quiet)
+    std::fprintf(stderr, "srtune: %s replaces the tuning section of %s\n", tuning_file.c_str(), scenario_file.c_str());
+  TuningSettings settings = !tuning_file.empty() ? loadTuningFile(model, tuning_file) : section.value_or(TuningSettings{});
+  const std::string settings_file = !tuning_file.empty() || !section ? tuning_file : scenario_file;
   if (seed) settings.seed = *seed;
   validateTuningSettings(model, settings);
   try {
     checkTuningProblem(model, loaded.scenario, settings);
   } catch (const TuningSettingsError& error) {
-    throw InputError(tuning_file.empty() ? scenario_file : tuning_file, error.field(), error.problem());
+    throw InputError(settings_file.empty() ? scenario_file : settings_file,
+                     (settings_file == scenario_file ? "tuning." : "") + error.field(), error.problem());
   }
   Scenario scenario = loaded.scenario;
   if (settings.settling_band) scenario.analysis.settling_band = *settings.settling_band;
@@ -178,7 +184,8 @@ int main(int argc, char** argv) {
   unsigned seed_value = 0;
   bool quiet = false;
   app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1)")->required();
-  app.add_option("--tuning,-t", tuning_file, "tuning file (YAML, srw-tuning/1); default settings without it");
+  app.add_option("--tuning,-t", tuning_file,
+                 "tuning file (YAML, srw-tuning/1); without it the scenario's `tuning:` section, or the defaults");
   app.add_option("--output,-o", output_dir, "output directory (replaced when the run is complete)")->required();
   CLI::Option* seed_option =
       app.add_option("--seed,-s", seed_value, "random seed of the search (overrides the tuning file's)");

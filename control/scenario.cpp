@@ -235,8 +235,9 @@ std::string formatGainsYaml(const Model& model, const TrackingGains& gains,
 
 LoadedScenario loadScenarioFile(const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
+  // `tuning` is srtune's section (control/tuning/tuning_settings.hpp); the executor ignores it.
   root.allowOnly({"format", "name", "description", "robot", "initial_state", "reference", "controller", "simulation",
-                  "analysis"});
+                  "analysis", "tuning"});
   const YamlField format = root["format"];
   if (format.string() != "srw-scenario/1")
     format.fail("unsupported format '" + format.string() + "' (expected srw-scenario/1)");

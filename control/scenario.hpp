@@ -40,6 +40,7 @@
 ///       settling_band: 1e-3                # [rad]
 ///       precision: 1e-9                    # [rad]
 ///       sign_change_deadband: 1e-6         # [N m]
+///     tuning: {...}                        # optional: srtune's settings (srw-tuning/1 map); ignored here
 ///
 /// A gains file (`srw-gains/1`) holds `K`, optional `Lambda` and optional
 /// `shaping` (the command shaping the gains were tuned with, same form as in

@@ -187,13 +187,20 @@ TuningSettings readTuningSettings(const Model& model, const YamlField& root) {
   try {
     validateTuningSettings(model, s);
   } catch (const TuningSettingsError& error) {
-    throw InputError(root.file(), error.field(), error.problem());
+    const std::string prefix = root.path().empty() ? "" : root.path() + ".";
+    throw InputError(root.file(), prefix + error.field(), error.problem());
   }
   return s;
 }
 
 TuningSettings loadTuningFile(const Model& model, const std::string& file_name) {
   return readTuningSettings(model, loadYamlFile(file_name));
+}
+
+std::optional<TuningSettings> loadScenarioTuningSection(const Model& model, const std::string& scenario_file) {
+  const YamlField root = loadYamlFile(scenario_file);
+  if (auto section = root.optional("tuning")) return readTuningSettings(model, *section);
+  return std::nullopt;
 }
 
 }  // namespace srw

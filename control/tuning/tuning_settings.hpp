@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// What the gain tuner does, and its file format `srw-tuning/1` (YAML).
-/// Every key is optional; the defaults are the values shown.
+/// What the gain tuner does, and its file format `srw-tuning/1` (YAML): a
+/// file of its own, or the same map as the `tuning:` section of a scenario
+/// file. Every key is optional; the defaults are the values shown.
 ///
 ///     format: srw-tuning/1
 ///     parameters:
@@ -131,5 +132,10 @@ TuningSettings readTuningSettings(const Model& model, const YamlField& root);
 
 /// Loads and validates a tuning file; throws InputError naming file and field.
 TuningSettings loadTuningFile(const Model& model, const std::string& file_name);
+
+/// The `tuning:` section of a scenario file (the same map as a tuning file;
+/// the executor ignores it), or nullopt when the scenario has none. Errors
+/// name the scenario file and `tuning.<field>`.
+std::optional<TuningSettings> loadScenarioTuningSection(const Model& model, const std::string& scenario_file);
 
 }  // namespace srw

@@ -181,6 +181,26 @@ TEST_F(SrtuneCli, TuningTheShapingOfAScenarioThatCannotBeShapedIsRefusedBeforeTh
   expectBadInput({SRW_DATA_DIR "/scenarios/free_floating.yaml", "--tuning", robust}, "cannot be shaped");
 }
 
+TEST_F(SrtuneCli, TheScenariosTuningSectionIsUsedWithoutATuningFile) {
+  // The paper scenario with a tuning section: srexec ignores it, srtune uses it.
+  std::string text = readFile(paperWithDuration(40.0));
+  const std::string scenario = write("with_section.yaml", text + "tuning:\n  parameters: {K: uniform}\n"
+                                                                 "  search: {global: none, local: LN_BOBYQA, max_evaluations: 6}\n");
+  const fs::path output = directory_ / "from_section";
+  const RunResult r = run(kSrtune, {scenario, "--output", output.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json report = json::parse(readFile(output / "report.json"));
+  EXPECT_EQ(report["settings"]["K"], "uniform");
+  EXPECT_EQ(report["settings"]["max_evaluations"], 6);
+  EXPECT_LE(report["search"]["evaluations"].get<int>(), 6);
+  const RunResult e = run(kSrexec, {scenario, "--output", (directory_ / "executed").string(), "--quiet"});
+  EXPECT_EQ(e.exit_code, 0) << e.err;
+  // A bad section names the scenario file and the field under `tuning`.
+  const std::string bad = write("bad_section.yaml", text + "tuning:\n  bounds: {K: [3, 1]}\n");
+  expectBadInput({bad}, "tuning.bounds.K");
+  expectBadInput({bad}, bad);
+}
+
 TEST_F(SrtuneCli, AManoeuvreTheLimitsCannotSettleWithinTheDurationIsRefused) {
   // 3 s: below the per-axis bound (about 3.5 s): refused before any search.
   expectBadInput({paperWithDuration(3.0)}, "simulation.duration: the manoeuvre cannot settle within the duration");
