@@ -12,6 +12,7 @@
 #include "control/control_model.hpp"
 #include "control/scenario.hpp"
 #include "control/simulation.hpp"
+#include "tests/support/paper_scenario.hpp"
 #include "core/dynamics.hpp"
 #include "core/rotation.hpp"
 
@@ -20,22 +21,11 @@ namespace {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
-const LoadedScenario& paper() {
-  static const LoadedScenario loaded = loadScenarioFile(SRW_DATA_DIR "/scenarios/paper.yaml");
-  return loaded;
-}
-
+const LoadedScenario& paper() { return testing::paperScenario(); }
 VecX startOf(const Scenario& scenario, const Model& model) {
-  VecX theta(3 + model.nj);
-  controlCoordinates(model, scenario.initial_state.q, theta);
-  return theta;
+  return testing::initialControlCoordinates(model, scenario);
 }
-
-VecX targetOf(const Scenario& scenario) {
-  TrackingReference target, scratch;
-  scenario.reference.evaluate(0.0, target, scratch);
-  return target.position;
-}
+VecX targetOf(const Scenario& scenario) { return testing::setpointOf(scenario); }
 
 // max_i |T_i| / T_max,i of the feed-forward actuator torques at the command's
 // instant, from core's mass matrix directly (not through the control model's
@@ -173,7 +163,8 @@ TEST(CommandShaping, AStartOnTargetIsAnEmptyCommandAndBadSettingsThrow) {
   const VecX target = targetOf(paper().scenario);
   CommandShaping shaping;
   shaping.enabled = true;
-  const ShapedCommand empty = ShapedCommand::build(model, data, ControlModelKind::Paper, target, target, limits, shaping);
+  const ShapedCommand empty =
+      ShapedCommand::build(model, data, ControlModelKind::Paper, target, target, limits, shaping);
   EXPECT_EQ(empty.duration(), 0.0);
   TrackingReference at;
   empty.evaluate(1.0, at);
@@ -212,7 +203,8 @@ TEST(CommandShaping, AttitudeTakesTheShortWayRound) {
   start.head<3>() << 0.0, 0.0, 179.0 * kDegree;
   VecX target = start;
   target[2] = -179.0 * kDegree;
-  const ShapedCommand wrapped = ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, limits, shaping);
+  const ShapedCommand wrapped =
+      ShapedCommand::build(model, data, ControlModelKind::Paper, start, target, limits, shaping);
   VecX near_start = start, near_target = start;
   near_start[2] = 0.0;
   near_target[2] = 2.0 * kDegree;

@@ -33,6 +33,7 @@
 #include "control/control_model.hpp"
 #include "control/scenario.hpp"
 #include "control/simulation.hpp"
+#include "tests/support/paper_scenario.hpp"
 #include "control/tracking_law.hpp"
 
 namespace srw {
@@ -44,22 +45,11 @@ std::string scientific(double value) {
   return buffer;
 }
 
-const LoadedScenario& paper() {
-  static const LoadedScenario loaded = loadScenarioFile(SRW_DATA_DIR "/scenarios/paper.yaml");
-  return loaded;
-}
-
+const LoadedScenario& paper() { return testing::paperScenario(); }
 VecX startOf(const Model& model, const Scenario& scenario) {
-  VecX theta(3 + model.nj);
-  controlCoordinates(model, scenario.initial_state.q, theta);
-  return theta;
+  return testing::initialControlCoordinates(model, scenario);
 }
-
-VecX targetOf(const Scenario& scenario) {
-  TrackingReference target, scratch;
-  scenario.reference.evaluate(0.0, target, scratch);
-  return target.position;
-}
+VecX targetOf(const Scenario& scenario) { return testing::setpointOf(scenario); }
 
 // Delta = Theta_target - Theta_0, attitude entries the short way round.
 VecX deltaOf(const VecX& start, const VecX& target) {
