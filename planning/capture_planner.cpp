@@ -509,7 +509,10 @@ class Planner {
       plan.status = PlanStatus::OptimizerNotConverged;
       plan.fallback = true;
       plan.base_mode = BaseMode::Held;
-      plan.message = (plan.message.empty() ? "" : plan.message + "; ") + "Ipopt: " + plan.optimizer.status +
+      const std::string why = plan.optimizer_runs == 0
+                                  ? std::string("the time budget ran out before the optimisation")
+                                  : "Ipopt: " + plan.optimizer.status;
+      plan.message = (plan.message.empty() ? "" : plan.message + "; ") + why +
                      "; the trajectory is the sampled path, time-parameterised, base held";
       const WaypointPath waypoints =
           WaypointPath::withLimits(fallbackWaypoints(plan), 0.8 * rate_limit_, acceleration_limit_);

@@ -63,7 +63,10 @@ struct CapturePlannerOptions {
   BaseMode base_mode = BaseMode::Free;
   double margin = 0.02;          ///< required clearance [m]
   double resolution = 1e-3;      ///< of the continuous checks [m]
-  double time_budget = 20.0;     ///< for the whole plan [s]
+  /// [s] shared by the sampling and optimisation stages (the sampling stage
+  /// gets at least 0.05 s; the goal stage, verification and figures are not
+  /// counted): not a hard bound on the whole call.
+  double time_budget = 20.0;
   unsigned int seed = 1;
   SamplingPlanner planner = SamplingPlanner::RRTConnect;
   /// Planning joint bounds where the robot file gives none: [-limit, limit].
