@@ -286,6 +286,7 @@ class Planner {
     std::stable_sort(combinations.begin(), combinations.end(),
                      [&](const auto& x, const auto& y) { return totalScore(x) > totalScore(y); });
     std::string last_problem = "every combination of the arms' postures clashes";
+    std::string best_clash;  // the closest pair of the best-scored combination that clashes
     int refined = 0;
     for (const auto& choice : combinations) {
       if (refined >= 6) break;
@@ -296,7 +297,16 @@ class Planner {
         joints.segment(arm.first_joint, arm.bodies.size()) =
             candidates[a][choice[a]].joints.segment(arm.first_joint, arm.bodies.size());
       }
-      if (!grasp_checker.isValid(joints)) continue;
+      if (!grasp_checker.isValid(joints)) {
+        if (best_clash.empty()) {
+          CollisionData cd(grasp_checker.collisionModel());
+          const ClearanceResult r = clearance(grasp_checker.collisionModel(), cd, grasp_checker.configuration(joints));
+          if (r.minimum.pair >= 0)
+            best_clash = grasp_checker.collisionModel().pairName(r.minimum.pair) + " at " +
+                         std::to_string(r.minimum.distance) + " m";
+        }
+        continue;
+      }
       ++refined;
       IkResult combined = solveRobotIk(model_, data_, base_, placement_, grasp_goals_, joints, bounds_);
       if (!combined.converged) {
@@ -322,7 +332,8 @@ class Planner {
       }
     }
     plan.status = PlanStatus::GraspInCollision;
-    plan.message = "no goal posture clear by the margin: " + last_problem;
+    plan.message = "no goal posture clear by the margin: " + last_problem +
+                   (best_clash.empty() ? "" : " (the best-scored one: " + best_clash + ")");
     plan.times.goals = secondsSince(t0);
     return false;
   }

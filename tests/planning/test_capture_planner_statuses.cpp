@@ -252,6 +252,9 @@ TEST(CapturePlannerStatuses, HandleWhoseToolLinkMustBeInsideTheBaseIsGraspInColl
   EXPECT_EQ(plan.unreachable_arm, -1);
   EXPECT_EQ(plan.out_of_reach, 0.0);
   EXPECT_NE(plan.message.find("margin"), std::string::npos) << plan.message;
+  // ... and names a clash of the best-scored postures: arm 1 in the base
+  // (which of its links is deepest depends on the inverse kinematics).
+  EXPECT_NE(plan.message.find("base - arm1/link"), std::string::npos) << plan.message;
   // No goal was accepted, so no sampling ran.
   EXPECT_EQ(plan.grasp_joints.size(), 0);
   EXPECT_TRUE(plan.sampled_path.empty());
