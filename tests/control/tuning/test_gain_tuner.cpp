@@ -2,8 +2,8 @@
 // single scalar K (a sweep computed here), keeps the final precision and the
 // torque limits; a seed repeats a run exactly; a budget ends a run cleanly;
 // the robust mode takes the worst case; the surrogate tracks the settling
-// time. (The end-to-end run with Lambda free, through srtune, is in
-// test_srtune.cpp.)
+// time. (The end-to-end run with Lambda and the command shaping free,
+// through srtune, is in test_srtune.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>

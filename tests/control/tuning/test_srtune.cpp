@@ -136,9 +136,11 @@ TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSr
   RecordProperty("tuned_over_bound", std::to_string(ratio));
   RecordProperty("evaluations", std::to_string(report["search"]["evaluations"].get<int>()));
   RecordProperty("search_wall_time_s", std::to_string(report["search"]["search_wall_time_s"].get<double>()));
-  // With Lambda free the paper law's rate-1 bound is gone: faster than the
-  // paper law's best K over a sweep (8.3 s at K = 5, control/README.md) ...
-  EXPECT_LT(tuned, 8.3);
+  // With Lambda free the paper law's rate-1 bound is gone, and the shaping
+  // removes the exponential tail: faster than the paper law's best K over a
+  // sweep (8.3 s at K = 5, control/README.md) and than the gains alone
+  // (6.5 s, control/tuning/README.md) ...
+  EXPECT_LT(tuned, 6.5);
 
   // srexec reads the gains file as it is, and finds the same settling time.
   ASSERT_TRUE(fs::exists(kSrexec));
