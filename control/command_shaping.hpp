@@ -28,8 +28,8 @@
 /// exact constant-acceleration segments (sigma_dot^2 linear in sigma on
 /// each): a forward pass from rest, a backward pass to rest, their minimum.
 /// The bound holds at those grid points; in between, Mc's variation over one
-/// interval can exceed it slightly (0.4 % at most on the paper manoeuvre
-/// with N = 200).
+/// interval could exceed it slightly (on the paper manoeuvre with N = 200,
+/// 40001 samples stay within f to 1e-6).
 ///
 /// What it neglects: the velocity terms (Coriolis and centripetal, i.e.
 /// Mc_dot Theta_dot) and, with the paper's control model, the base
