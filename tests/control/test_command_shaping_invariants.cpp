@@ -103,12 +103,27 @@ double segmentTime(double d, double v0, double v1) { return 2.0 * d / (std::sqrt
 // on interval k (equal intervals). Exact for that piecewise-constant bound:
 // forward and backward passes on v = sigma_dot^2, and the crossing of the
 // accelerating and braking lines located inside its interval.
+// v = sigma_dot^2 at the knots of the forward pass from rest (accelerating
+// at the bound) and of the backward pass to rest (braking at it).
+struct PhasePlanePasses {
+  std::vector<double> forward, backward;
+};
+
+PhasePlanePasses phasePlanePasses(const std::vector<double>& bound) {
+  const int m = static_cast<int>(bound.size());
+  const double h = 1.0 / m;
+  PhasePlanePasses passes{std::vector<double>(m + 1, 0.0), std::vector<double>(m + 1, 0.0)};
+  for (int k = 0; k < m; ++k) passes.forward[k + 1] = passes.forward[k] + 2.0 * bound[k] * h;
+  for (int k = m - 1; k >= 0; --k) passes.backward[k] = passes.backward[k + 1] + 2.0 * bound[k] * h;
+  return passes;
+}
+
 double exactMinimumTime(const std::vector<double>& bound) {
   const int m = static_cast<int>(bound.size());
   const double h = 1.0 / m;
-  std::vector<double> forward(m + 1, 0.0), backward(m + 1, 0.0);
-  for (int k = 0; k < m; ++k) forward[k + 1] = forward[k] + 2.0 * bound[k] * h;
-  for (int k = m - 1; k >= 0; --k) backward[k] = backward[k + 1] + 2.0 * bound[k] * h;
+  const PhasePlanePasses passes = phasePlanePasses(bound);
+  const std::vector<double>& forward = passes.forward;
+  const std::vector<double>& backward = passes.backward;
   double time = 0.0;
   for (int k = 0; k < m; ++k) {
     if (forward[k + 1] <= backward[k + 1]) {
@@ -130,9 +145,9 @@ double exactMinimumTime(const std::vector<double>& bound) {
 double knotMinimumTime(const std::vector<double>& bound) {
   const int m = static_cast<int>(bound.size());
   const double h = 1.0 / m;
-  std::vector<double> forward(m + 1, 0.0), backward(m + 1, 0.0);
-  for (int k = 0; k < m; ++k) forward[k + 1] = forward[k] + 2.0 * bound[k] * h;
-  for (int k = m - 1; k >= 0; --k) backward[k] = backward[k + 1] + 2.0 * bound[k] * h;
+  const PhasePlanePasses passes = phasePlanePasses(bound);
+  const std::vector<double>& forward = passes.forward;
+  const std::vector<double>& backward = passes.backward;
   double time = 0.0;
   for (int k = 0; k < m; ++k)
     time += segmentTime(h, std::min(forward[k], backward[k]), std::min(forward[k + 1], backward[k + 1]));

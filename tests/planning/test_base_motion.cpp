@@ -17,14 +17,12 @@
 #include "planning/so3.hpp"
 #include "planning/trajectory_figures.hpp"
 #include "tests/support/random_state.hpp"
+#include "tests/support/reference_robot.hpp"
 
 namespace srw {
 namespace {
 
-const Model& robot() {
-  static const Model model = loadRobotFile(SRW_DATA_DIR "/robots/he2013.yaml");
-  return model;
-}
+const Model& robot() { return testing::referenceRobot(); }
 
 TEST(BaseMotion, GeneralisedJacobianMatchesTheMassMatrixBaseRows) {
   const Model& model = robot();

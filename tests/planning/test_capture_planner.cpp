@@ -20,18 +20,13 @@
 #include "core/state_file.hpp"
 #include "planning/capture_planner.hpp"
 #include "planning/so3.hpp"
+#include "tests/support/reference_robot.hpp"
 
 namespace srw {
 namespace {
 
-const Model& robot() {
-  static const Model model = loadRobotFile(SRW_DATA_DIR "/robots/he2013.yaml");
-  return model;
-}
-const RobotState& stowed() {
-  static const RobotState state = loadStateFile(robot(), SRW_DATA_DIR "/states/paper_initial.yaml");
-  return state;
-}
+const Model& robot() { return testing::referenceRobot(); }
+const RobotState& stowed() { return testing::stowedState(); }
 
 struct Planned {
   CaptureTarget target;

@@ -32,20 +32,15 @@
 #include "core/state_file.hpp"
 #include "planning/capture_planner.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/reference_robot.hpp"
 
 namespace srw {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-const Model& robot() {
-  static const Model model = loadRobotFile(SRW_DATA_DIR "/robots/he2013.yaml");
-  return model;
-}
-const RobotState& stowed() {
-  static const RobotState state = loadStateFile(robot(), SRW_DATA_DIR "/states/paper_initial.yaml");
-  return state;
-}
+const Model& robot() { return testing::referenceRobot(); }
+const RobotState& stowed() { return testing::stowedState(); }
 const CaptureTarget& referenceTarget() {
   static const CaptureTarget target = loadCaptureTarget(robot(), SRW_DATA_DIR "/targets/capture_reference.yaml");
   return target;

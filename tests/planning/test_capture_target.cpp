@@ -8,14 +8,12 @@
 #include "core/robot_file.hpp"
 #include "core/rotation.hpp"
 #include "planning/capture_target.hpp"
+#include "tests/support/reference_robot.hpp"
 
 namespace srw {
 namespace {
 
-const Model& robot() {
-  static const Model model = loadRobotFile(SRW_DATA_DIR "/robots/he2013.yaml");
-  return model;
-}
+const Model& robot() { return testing::referenceRobot(); }
 
 TEST(CaptureTarget, ShippedTargetsLoadWithAHandlePerArm) {
   for (const char* name : {"capture_reference", "capture_rotated", "capture_edge"}) {

@@ -15,14 +15,12 @@
 #include "planning/inverse_kinematics.hpp"
 #include "planning/sampling_planner.hpp"
 #include "tests/support/random_state.hpp"
+#include "tests/support/reference_robot.hpp"
 
 namespace srw {
 namespace {
 
-const Model& robot() {
-  static const Model model = loadRobotFile(SRW_DATA_DIR "/robots/he2013.yaml");
-  return model;
-}
+const Model& robot() { return testing::referenceRobot(); }
 
 JointBounds planningBounds(const Model& model) {
   return {VecX::Constant(model.nj, -M_PI), VecX::Constant(model.nj, M_PI)};
