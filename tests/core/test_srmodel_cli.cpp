@@ -3,7 +3,6 @@
 // state (checked for shape and against invariants of its own numbers), the
 // free-drift output directory (complete or absent) and the exports.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
 
 #include <Eigen/Dense>
@@ -21,6 +20,7 @@
 #include "core/robot_file.hpp"
 #include "core/state_file.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -40,15 +40,6 @@ class SrmodelCli : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::exists(kSrmodel)) << kSrmodel << " is not built (build the srmodel target first)";
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    directory_ = fs::temp_directory_path() /
-                 (std::string("srw_srmodel_cli_") + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override {
-    std::error_code error;
-    fs::remove_all(directory_, error);
   }
 
   RunResult run(const std::vector<std::string>& arguments) const {
@@ -67,7 +58,9 @@ class SrmodelCli : public ::testing::Test {
     return others;
   }
 
-  fs::path directory_;
+  // Removed with the fixture, whatever the test's outcome.
+  const testing::TemporaryDirectory scratch_{"srw_srmodel_cli"};
+  const fs::path directory_ = scratch_.path();
 };
 
 MatX matrixFromJson(const json& rows) {

@@ -6,7 +6,6 @@
 // Needs the srtune and srexec targets built.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +17,7 @@
 #include "control/execution_report.hpp"
 #include "control/scenario.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -36,12 +36,7 @@ class SrtuneCli : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::exists(kSrtune)) << kSrtune << " is not built (build the srtune target first)";
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    directory_ = fs::temp_directory_path() / (std::string("srw_srtune_") + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
   }
-  void TearDown() override { fs::remove_all(directory_); }
 
   RunResult run(const std::string& program, const std::vector<std::string>& arguments) {
     return testing::runCommand(program, arguments, directory_);
@@ -74,7 +69,9 @@ class SrtuneCli : public ::testing::Test {
     EXPECT_FALSE(fs::exists(output));
   }
 
-  fs::path directory_;
+  // Removed with the fixture, whatever the test's outcome.
+  const testing::TemporaryDirectory scratch_{"srw_srtune"};
+  const fs::path directory_ = scratch_.path();
 };
 
 TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSrexecReadsTheGains) {
