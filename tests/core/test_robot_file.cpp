@@ -24,6 +24,7 @@
 #include "core/robot_file.hpp"
 #include "tests/support/random_state.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/test_names.hpp"
 
 namespace srw {
 namespace {
@@ -196,10 +197,7 @@ TEST_P(BadRobotFile, ThrowsInputErrorNamingFileFieldAndProblem) {
 }
 
 std::string testName(const ::testing::TestParamInfo<BadFile>& info) {
-  std::string name = fs::path(info.param.file).stem().string();
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return name;
+  return testing::testNameOfFile(info.param.file);
 }
 
 INSTANTIATE_TEST_SUITE_P(Loader, BadRobotFile, ::testing::ValuesIn(kBadFiles), testName);

@@ -19,6 +19,7 @@
 #include "core/robot_file.hpp"
 #include "core/state_file.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/test_names.hpp"
 
 namespace srw {
 namespace {
@@ -238,10 +239,7 @@ TEST_P(BadStateFile, ThrowsInputErrorNamingFileAndField) {
 }
 
 std::string testName(const ::testing::TestParamInfo<BadState>& info) {
-  std::string name = fs::path(info.param.file).stem().string();
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return name;
+  return testing::testNameOfFile(info.param.file);
 }
 
 INSTANTIATE_TEST_SUITE_P(Loader, BadStateFile, ::testing::ValuesIn(kBadStates), testName);
