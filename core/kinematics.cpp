@@ -6,6 +6,28 @@
 
 namespace srw {
 
+void rotateAboutJoint(const Body& body, const Mat3& R_IJ, double angle, Mat3& R_IL, Vec3& axis_I) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  if (body.axis_coordinate >= 0) {
+    // Rotation about a coordinate axis e_a turns only the other two
+    // columns: e_i -> c e_i + s e_j, e_j -> -s e_i + c e_j, (a, i, j) cyclic.
+    const int a = body.axis_coordinate, i = (a + 1) % 3, j = (a + 2) % 3;
+    const double signed_s = body.axis_sign * s;
+    R_IL.col(i) = c * R_IJ.col(i) + signed_s * R_IJ.col(j);
+    R_IL.col(j) = c * R_IJ.col(j) - signed_s * R_IJ.col(i);
+    R_IL.col(a) = R_IJ.col(a);
+    axis_I = body.axis_sign * R_IJ.col(a);
+  } else {
+    // Rodrigues: Rot(a, q) = c 1 + s [a]x + (1 - c) a a^T.
+    const Vec3& axis = body.axis_L;
+    Mat3 cross;
+    cross << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
+    const Mat3 rotation = c * Mat3::Identity() + s * cross + (1.0 - c) * axis * axis.transpose();
+    R_IL.noalias() = R_IJ * rotation;
+    axis_I.noalias() = R_IJ * axis;
+  }
+}
+
 Mat3 baseRotation(const ConstVectorRef& q) {
   const Eigen::Quaterniond quat(q[3], q[4], q[5], q[6]);
   const double norm = quat.norm();
@@ -32,25 +54,7 @@ void forwardKinematics(const Model& model, Data& data, const ConstVectorRef& q) 
       const int parent = body.parent;
       const double angle = q[7 + body.joint];
       const Mat3 R_IJ = body.R_PJ_is_identity ? data.R_IL[parent] : Mat3(data.R_IL[parent] * body.R_PJ);
-      const double c = std::cos(angle), s = std::sin(angle);
-      if (body.axis_coordinate >= 0) {
-        // Rotation about a coordinate axis e_a turns only the other two
-        // columns: e_i -> c e_i + s e_j, e_j -> -s e_i + c e_j, (a, i, j) cyclic.
-        const int a = body.axis_coordinate, i = (a + 1) % 3, j = (a + 2) % 3;
-        const double signed_s = body.axis_sign * s;
-        R_IL.col(i) = c * R_IJ.col(i) + signed_s * R_IJ.col(j);
-        R_IL.col(j) = c * R_IJ.col(j) - signed_s * R_IJ.col(i);
-        R_IL.col(a) = R_IJ.col(a);
-        data.axis_I[k] = body.axis_sign * R_IJ.col(a);
-      } else {
-        // Rodrigues: Rot(a, q) = c 1 + s [a]x + (1 - c) a a^T.
-        const Vec3& axis = body.axis_L;
-        Mat3 cross;
-        cross << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
-        const Mat3 rotation = c * Mat3::Identity() + s * cross + (1.0 - c) * axis * axis.transpose();
-        R_IL.noalias() = R_IJ * rotation;
-        data.axis_I[k].noalias() = R_IJ * axis;
-      }
+      rotateAboutJoint(body, R_IJ, angle, R_IL, data.axis_I[k]);
       data.p_IL[k] = data.p_IL[parent] + data.R_IL[parent] * body.p_PJ;
       data.p_ICm[k] = data.p_IL[k] + R_IL * body.p_LCm;
       const int column = 6 + body.joint;

@@ -10,6 +10,12 @@ namespace srw {
 /// The quaternion is normalised on the fly; a zero quaternion throws.
 Mat3 baseRotation(const ConstVectorRef& q);
 
+/// One joint's rotation: R_IL = R_IJ Rot(axis_L, angle) for `body`'s joint,
+/// with R_IJ the orientation of its joint frame (the parent's orientation
+/// times R_PJ), and the joint axis in the same frame as R_IJ's columns.
+/// A coordinate axis (Model::finalize) turns two columns only.
+void rotateAboutJoint(const Body& body, const Mat3& R_IJ, double angle, Mat3& R_IL, Vec3& axis_I);
+
 /// Computes every body's pose (R_IL, p_IL), centre of mass p_ICm, joint axis
 /// in I and the joint motion subspaces S (about O = base centre of mass):
 ///   S_j = [ (o_j - O) x a_j ; a_j ]  for joint j with axis a_j through o_j.

@@ -1,5 +1,7 @@
 #include "control/tuning/gain_tuner.hpp"
 
+#include "core/parallel.hpp"
+
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -45,33 +47,6 @@ const char* resultName(nlopt::result result) {
     case nlopt::FORCED_STOP: return "forced_stop";
     default: return "unknown";
   }
-}
-
-// Runs fn(i) for i in [0, count) on up to `threads` threads. The first
-// exception any call throws is rethrown here once every thread has joined
-// (an exception leaving a thread, or the caller with threads still
-// joinable, would terminate the process).
-template <typename Function>
-void parallelFor(int count, int threads, const Function& fn) {
-  std::atomic<int> next{0};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (int i = next++; i < count; i = next++) {
-      try {
-        fn(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = count;  // the others stop at their next item
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
 }
 
 // The search state every chain shares: the clock, the progress counters.

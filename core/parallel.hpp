@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// The one parallel loop of the workbench: independent work items on a few
+/// threads (std::thread), with exceptions carried back to the caller.
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace srw {
+
+/// Threads to use for `requested` (0: the hardware's concurrency, at least 1).
+inline int threadCount(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+// Runs fn(i) for i in [0, count) on up to `threads` threads. The first
+// exception any call throws is rethrown here once every thread has joined
+// (an exception leaving a thread, or the caller with threads still
+// joinable, would terminate the process).
+template <typename Function>
+inline void parallelFor(int count, int threads, const Function& fn) {
+  std::atomic<int> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (int i = next++; i < count; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = count;  // the others stop at their next item
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace srw
