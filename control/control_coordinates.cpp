@@ -20,6 +20,17 @@ Mat3 angularVelocityFromAngleRates(const Vec3& rpy) {
   return E;
 }
 
+Mat3 angularVelocityFromAngleRatesDerivative(const Vec3& rpy, const Vec3& rpy_dot) {
+  const double sin_roll = std::sin(rpy[0]), cos_roll = std::cos(rpy[0]);
+  const double sin_pitch = std::sin(rpy[1]), cos_pitch = std::cos(rpy[1]);
+  const double roll_rate = rpy_dot[0], pitch_rate = rpy_dot[1];
+  Mat3 E_dot;
+  E_dot << 0.0, 0.0, -cos_pitch * pitch_rate,
+           0.0, -sin_roll * roll_rate, cos_roll * cos_pitch * roll_rate - sin_roll * sin_pitch * pitch_rate,
+           0.0, -cos_roll * roll_rate, -sin_roll * cos_pitch * roll_rate - cos_roll * sin_pitch * pitch_rate;
+  return E_dot;
+}
+
 Mat3 angleRatesFromAngularVelocity(const Vec3& rpy) {
   const double sin_roll = std::sin(rpy[0]), cos_roll = std::cos(rpy[0]);
   const double sin_pitch = std::sin(rpy[1]), cos_pitch = std::cos(rpy[1]);

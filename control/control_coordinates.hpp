@@ -49,6 +49,10 @@ constexpr double kAttitudeSingularityCosine = 1e-6;
 /// enter.
 Mat3 angularVelocityFromAngleRates(const Vec3& rpy);
 
+/// dE/dt at rpy moving at rpy_dot, so that w_IB_B_dot = E rpy_ddot + E_dot
+/// rpy_dot.
+Mat3 angularVelocityFromAngleRatesDerivative(const Vec3& rpy, const Vec3& rpy_dot);
+
 /// E(rpy)^-1: rpy_dot = E^-1 w_IB_B. Throws AttitudeSingularity near pitch
 /// = +-90 deg.
 Mat3 angleRatesFromAngularVelocity(const Vec3& rpy);

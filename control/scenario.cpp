@@ -188,6 +188,50 @@ GainsFile loadGainsFile(const Model& model, const std::string& file_name) {
   return file;
 }
 
+namespace {
+
+std::string number(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+std::string numberList(const VecX& v) {
+  std::string out = "[";
+  for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + number(v[i]);
+  return out + "]";
+}
+
+// `key: {diagonal: [...]}` for a diagonal matrix, else `key:\n matrix: rows`,
+// each line after `indent`.
+std::string gainMatrixYaml(const std::string& key, const MatX& A, const std::string& indent) {
+  const bool diagonal = (A - MatX(A.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
+  if (diagonal) return indent + key + ": {diagonal: " + numberList(A.diagonal()) + "}\n";
+  std::string out = indent + key + ":\n" + indent + "  matrix:\n";
+  for (int r = 0; r < A.rows(); ++r) out += indent + "    - " + numberList(A.row(r).transpose()) + "\n";
+  return out;
+}
+
+// Per arm lists of the joints' entries of a control-coordinate vector.
+std::string perArmLists(const Model& model, const VecX& values, int offset) {
+  std::string out = "[";
+  for (std::size_t a = 0; a < model.arms.size(); ++a) {
+    const Arm& arm = model.arms[a];
+    out += (a ? ", " : "") + numberList(values.segment(offset + arm.first_joint, arm.bodies.size()));
+  }
+  return out + "]";
+}
+
+std::string limitsYaml(const Model& model, const VecX& limits, const char* what) {
+  const bool all_infinite = (limits.array() == kInfinity).all();
+  if (all_infinite) return "none";
+  if (!limits.allFinite())
+    throw std::invalid_argument(std::string("formatScenarioYaml: ") + what + " mix finite and infinite values");
+  return "{base: " + numberList(limits.head<3>()) + ", joints: " + perArmLists(model, limits, 3) + "}";
+}
+
+}  // namespace
+
 std::string formatGainsYaml(const Model& model, const TrackingGains& gains,
                             const std::optional<CommandShaping>& shaping) {
   validateGains(gains, 3 + model.nj);
@@ -197,28 +241,7 @@ std::string formatGainsYaml(const Model& model, const TrackingGains& gains,
   for (const std::string& name : names) out += " " + name;
   out += "\nformat: srw-gains/1\n";
   char buffer[40];
-  auto matrix = [&](const char* key, const MatX& A) {
-    out += key;
-    const bool diagonal = (A - MatX(A.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
-    if (diagonal) {
-      out += ": {diagonal: [";
-      for (int i = 0; i < A.rows(); ++i) {
-        std::snprintf(buffer, sizeof buffer, "%s%.17g", i ? ", " : "", A(i, i));
-        out += buffer;
-      }
-      out += "]}\n";
-      return;
-    }
-    out += ":\n  matrix:\n";
-    for (int r = 0; r < A.rows(); ++r) {
-      out += "    - [";
-      for (int c = 0; c < A.cols(); ++c) {
-        std::snprintf(buffer, sizeof buffer, "%s%.17g", c ? ", " : "", A(r, c));
-        out += buffer;
-      }
-      out += "]\n";
-    }
-  };
+  auto matrix = [&](const char* key, const MatX& A) { out += gainMatrixYaml(key, A, ""); };
   matrix("K", gains.K);
   matrix("Lambda", gains.Lambda);
   if (shaping) {
@@ -275,7 +298,7 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
 
   const YamlField controller = root["controller"];
   controller.allowOnly({"gains", "control_model", "base_attitude", "period", "model_update_interval",
-                        "torque_limits", "torque_rate_limits", "shaping"});
+                        "torque_limits", "torque_rate_limits", "shaping", "feedforward"});
   ControllerSettings& control = scenario.controller;
   const YamlField gains = controller["gains"];
   if (gains.has("file")) {
@@ -299,6 +322,10 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
   if (auto kind = controller.optional("control_model"))
     control.model_kind =
         choice(*kind, {"paper", "zero_linear_momentum"}) == "paper" ? ControlModelKind::Paper : ControlModelKind::ZeroLinearMomentum;
+  if (auto feedforward = controller.optional("feedforward"))
+    control.feedforward = choice(*feedforward, {"control_model", "inverse_dynamics"}) == "control_model"
+                              ? FeedForward::ControlModel
+                              : FeedForward::InverseDynamics;
   if (auto attitude = controller.optional("base_attitude"))
     control.attitude_control = choice(*attitude, {"controlled", "free"}) == "controlled";
   control.period = controller["period"].nonNegativeNumber();
@@ -351,6 +378,75 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
     throw InputError(file_name, error.field(), error.problem());
   }
   return loaded;
+}
+
+std::string formatScenarioYaml(const Model& model, const Scenario& scenario, const std::string& trajectory_file,
+                               const std::string& comment) {
+  validateScenario(model, scenario);
+  std::string out;
+  std::size_t begin = 0;
+  while (!comment.empty() && begin <= comment.size()) {
+    const std::size_t end = std::min(comment.find('\n', begin), comment.size());
+    out += "# " + comment.substr(begin, end - begin) + "\n";
+    begin = end + 1;
+  }
+  out += "format: srw-scenario/1\n";
+  out += "name: " + (scenario.name.empty() ? std::string("scenario") : scenario.name) + "\n";
+  out += "robot: " + scenario.robot_file + "\n";
+  const RobotState& start = scenario.initial_state;
+  const Eigen::Vector4d quaternion = start.q.segment<4>(3).normalized();
+  VecX joints(3 + model.nj), rates(3 + model.nj);
+  joints.tail(model.nj) = start.q.tail(model.nj);
+  rates.tail(model.nj) = start.u.tail(model.nj);
+  out += "initial_state:\n  base:\n";
+  out += "    position: " + numberList(start.q.head<3>()) + "\n";
+  out += "    attitude_quaternion: " + numberList(quaternion) + "\n";
+  out += "    velocity: " + numberList(start.u.head<3>()) + "\n";
+  out += "    angular_velocity: " + numberList(start.u.segment<3>(3)) + "\n";
+  out += "  joints:\n    unit: rad\n";
+  out += "    positions: " + perArmLists(model, joints, 3) + "\n";
+  out += "    rates: " + perArmLists(model, rates, 3) + "\n";
+  out += "reference:\n";
+  if (scenario.reference.isTrajectory()) {
+    out += "  trajectory: " + trajectory_file + "\n";
+  } else {
+    TrackingReference at;
+    TrackingReference scratch;
+    scenario.reference.evaluate(0.0, at, scratch);
+    out += "  setpoint:\n    base: {attitude_rpy: " + numberList(at.position.head<3>()) + "}\n";
+    out += "    joints: {unit: rad, positions: " + perArmLists(model, at.position, 3) + "}\n";
+  }
+  const ControllerSettings& c = scenario.controller;
+  out += "controller:\n  gains:\n";
+  out += gainMatrixYaml("K", c.gains.K, "    ");
+  out += gainMatrixYaml("Lambda", c.gains.Lambda, "    ");
+  out += std::string("  control_model: ") + controlModelName(c.model_kind) + "\n";
+  out += std::string("  base_attitude: ") + (c.attitude_control ? "controlled" : "free") + "\n";
+  out += std::string("  feedforward: ") + feedForwardName(c.feedforward) + "\n";
+  out += "  period: " + number(c.period) + "\n";
+  out += "  model_update_interval: " + number(c.model_update_interval) + "\n";
+  out += "  torque_limits: " + limitsYaml(model, c.limits.torque, "torque limits") + "\n";
+  out += "  torque_rate_limits: " + limitsYaml(model, c.limits.rate, "torque rate limits") + "\n";
+  if (c.shaping.enabled)
+    out += "  shaping: {torque_fraction: " + number(c.shaping.torque_fraction) +
+           ", intervals: " + std::to_string(c.shaping.intervals) + "}\n";
+  const SimulationSettings& sim = scenario.simulation;
+  out += "simulation:\n";
+  out += "  duration: " + number(sim.duration) + "\n";
+  out += std::string("  plant: ") + (sim.plant == PlantKind::FullNonlinear ? "full" : "control_model") + "\n";
+  const bool rk4 = sim.integrator == IntegratorKind::RungeKutta4;
+  out += std::string("  integrator: ") + (rk4 ? "rk4" : "dormand_prince") + "\n";
+  out += "  step: " + number(sim.step) + "\n";
+  if (!rk4)
+    out += "  tolerances: {relative: " + number(sim.adaptive.relative_tolerance) +
+           ", absolute: " + number(sim.adaptive.absolute_tolerance) + "}\n";
+  out += "  output_interval: " + number(sim.output_interval) + "\n";
+  const AnalysisSettings& a = scenario.analysis;
+  out += "analysis:\n";
+  out += "  settling_band: " + number(a.settling_band) + "\n";
+  out += "  precision: " + number(a.precision) + "\n";
+  out += "  sign_change_deadband: " + number(a.sign_change_deadband) + "\n";
+  return out;
 }
 
 }  // namespace srw

@@ -20,6 +20,8 @@
 ///         Lambda: 1                        # optional, default identity (the paper's law)
 ///       control_model: paper               # or zero_linear_momentum (control_model.hpp)
 ///       base_attitude: controlled          # or free: no base torque, joints only (simulation.hpp)
+///       feedforward: control_model         # or inverse_dynamics: the full plant's torques for the
+///                                          # reference's motion (simulation.hpp, FeedForward)
 ///       period: 0.005                      # [s] zero-order hold; 0: continuous law
 ///       model_update_interval: 0.005       # [s] Mc frozen over it; default: the period
 ///       torque_limits:                     # or: none
@@ -94,5 +96,15 @@ GainsFile loadGainsFile(const Model& model, const std::string& file_name);
 /// written when given.
 std::string formatGainsYaml(const Model& model, const TrackingGains& gains,
                             const std::optional<CommandShaping>& shaping = std::nullopt);
+
+/// The text of a scenario file that loads back as `scenario` (every setting
+/// written out, numbers to 17 digits), with `comment` as its first lines (each
+/// prefixed "# "). A trajectory reference is written as `reference.trajectory:
+/// trajectory_file` (the caller writes that file); a set-point as its angles.
+/// Infinite torque limits are written as `none` (all of them) and a mix of
+/// finite and infinite ones is refused (std::invalid_argument), as are
+/// scenarios with shaping from a gains file (they are written inline).
+std::string formatScenarioYaml(const Model& model, const Scenario& scenario, const std::string& trajectory_file,
+                               const std::string& comment = "");
 
 }  // namespace srw

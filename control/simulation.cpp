@@ -55,6 +55,7 @@ class ClosedLoop {
       : model_(model),
         scenario_(scenario),
         data_(model),
+        feedforward_data_(model),
         n_(3 + model.nj),
         full_(scenario.simulation.plant == PlantKind::FullNonlinear),
         continuous_(scenario.controller.period == 0.0) {
@@ -68,6 +69,7 @@ class ClosedLoop {
     Q_ = VecX::Zero(model.nv);
     q_scratch_ = neutralConfiguration(model);
     u_scratch_ = VecX::Zero(model.nv);
+    feedforward_ = VecX::Zero(n_);
   }
 
   // Initial plant state: full = [q; u; J = 0], control model = [Theta; Theta_dot].
@@ -128,8 +130,11 @@ class ClosedLoop {
       shaped_->evaluate(t, reference_);
     }
     reference_position_ = reference_.position;
+    const bool inverse_dynamics = scenario_.controller.feedforward == FeedForward::InverseDynamics;
+    if (inverse_dynamics) inverseDynamicsFeedForward();
     if (scenario_.controller.attitude_control) {
       evaluateTrackingLaw(scenario_.controller.gains, Mc_, theta_, theta_dot_, reference_, law_);
+      if (inverse_dynamics) law_.Tc += feedforward_ - Mc_ * reference_.acceleration;
       error_ = law_.error;
       if (shaped_) {
         // Reported from the set-point: the manoeuvre is done when Theta is
@@ -143,6 +148,7 @@ class ClosedLoop {
       reference_.position.head<3>() = theta_.head<3>();
       reference_.rate.head<3>() = theta_dot_.head<3>();
       evaluateTrackingLaw(scenario_.controller.gains, law_matrix_, theta_, theta_dot_, reference_, law_);
+      if (inverse_dynamics) law_.Tc += feedforward_ - law_matrix_ * reference_.acceleration;
       error_.tail(model_.nj) = law_.error.tail(model_.nj);
       law_.Tc.head<3>().setZero();
     }
@@ -156,6 +162,23 @@ class ClosedLoop {
     }
     controlTorqueFromActuatorTorques(rpy, applied_, Tc_applied_);
     Q_.tail(n_) = applied_;
+  }
+
+  // The control torque the reference motion needs on the full plant,
+  // Tc_ff = [E^T T_B; tau] at the reference state (zero linear momentum, no
+  // force on the base), into feedforward_.
+  void inverseDynamicsFeedForward() {
+    const int nj = model_.nj;
+    const Vec3 rpy = reference_.position.head<3>(), rpy_rate = reference_.rate.head<3>();
+    plantStateFromControlState(model_, reference_.position, reference_.rate, Vec3::Zero(), Vec3::Zero(), q_scratch_,
+                               u_scratch_);
+    const VecX u = zeroLinearMomentumSpeeds(model_, feedforward_data_, q_scratch_, u_scratch_.tail(model_.nv - 3));
+    VecX nu_dot(model_.nv - 3);
+    nu_dot.head<3>() = angularVelocityFromAngleRates(rpy) * reference_.acceleration.head<3>() +
+                       angularVelocityFromAngleRatesDerivative(rpy, rpy_rate) * rpy_rate;
+    nu_dot.tail(nj) = reference_.acceleration.tail(nj);
+    const VecX torques = zeroBaseForceInverseDynamics(model_, feedforward_data_, q_scratch_, u, nu_dot);
+    controlTorqueFromActuatorTorques(rpy, torques, feedforward_);
   }
 
   OdeRightHandSide rightHandSide() {
@@ -185,6 +208,7 @@ class ClosedLoop {
   const Model& model_;
   const Scenario& scenario_;
   Data data_;
+  Data feedforward_data_;  // the inverse dynamics of the reference
   const int n_;
   const bool full_, continuous_;
   MatX Mc_, law_matrix_;
@@ -197,10 +221,15 @@ class ClosedLoop {
   VecX error_;  // as reported: the law's e = Theta_d - Theta, or from the set-point (shaping), or with a free attitude
   VecX theta_, theta_dot_, commanded_, applied_, previous_applied_, Tc_applied_, Q_;
   VecX q_scratch_, u_scratch_;
+  VecX feedforward_;  // Tc_ff (FeedForward::InverseDynamics)
   long evaluations_ = 0, model_updates_ = 0;
 };
 
 }  // namespace
+
+const char* feedForwardName(FeedForward feedforward) {
+  return feedforward == FeedForward::InverseDynamics ? "inverse_dynamics" : "control_model";
+}
 
 const char* statusName(SimulationResult::Status status) {
   switch (status) {
@@ -429,6 +458,7 @@ SimulationResult simulate(const Model& model, const Scenario& scenario, const Ru
         sample.kinetic_energy = 0.5 * loop.theta_dot_.dot(loop.Mc_ * loop.theta_dot_);
       } else if (record) {
         sample.kinetic_energy = kNotANumber;  // full plant, bookkeeping off
+        sample.base_position = y.head<3>();
       }
       if (record) {
         sample.time = t;

@@ -50,6 +50,17 @@ namespace srw {
 inline constexpr double kNotANumber = std::numeric_limits<double>::quiet_NaN();
 
 enum class PlantKind { FullNonlinear, ControlModel };
+
+/// What the law adds for the reference's own motion.
+/// - ControlModel: Mc Theta_d_dd, the paper's (its nonlinear terms and, with
+///   ControlModelKind::Paper, the base's translation neglected).
+/// - InverseDynamics: the torques the reference motion needs on the full
+///   plant, [E^T T_B; tau] from core's zero-base-force inverse dynamics at the
+///   reference state (zero linear momentum), so that the feedback
+///   Mc (K e_dot + Lambda s) only corrects errors: the choice for tracking a
+///   planned trajectory exactly.
+enum class FeedForward { ControlModel, InverseDynamics };
+const char* feedForwardName(FeedForward feedforward);  ///< "control_model", "inverse_dynamics"
 enum class IntegratorKind { RungeKutta4, DormandPrince };
 
 struct ControllerSettings {
@@ -71,6 +82,7 @@ struct ControllerSettings {
   /// errors, settling and precision are still measured from the set-point.
   /// Needs a set-point reference and a controlled attitude.
   CommandShaping shaping;
+  FeedForward feedforward = FeedForward::ControlModel;
 };
 
 struct SimulationSettings {
@@ -142,7 +154,7 @@ struct HistorySample {
   Vec3 linear_momentum = Vec3::Constant(kNotANumber);   ///< [kg m/s], I (full plant only)
   Vec3 angular_momentum = Vec3::Constant(kNotANumber);  ///< about the system centre of mass, I
   Vec3 angular_impulse = Vec3::Constant(kNotANumber);   ///< integral of R_IB T_B dt, I
-  Vec3 base_position = Vec3::Constant(kNotANumber);     ///< p_IB [m]
+  Vec3 base_position = Vec3::Constant(kNotANumber);     ///< p_IB [m] (full plant)
   double kinetic_energy = 0.0;                  ///< [J]
 };
 
