@@ -471,6 +471,24 @@ void updatePlacements(const CollisionModel& cm, CollisionData& cd, const ConstVe
   }
 }
 
+void placeBody(const CollisionModel& cm, CollisionData& cd, int body, const Eigen::Isometry3d& X_IL) {
+  if (cd.object_set_id != cm.objectSetId())
+    throw std::invalid_argument("CollisionData was made for another CollisionModel");
+  if (body < 0 || body >= static_cast<int>(cm.model().bodies.size()))
+    throw std::invalid_argument("placeBody: no body " + std::to_string(body));
+  cd.kinematics.R_IL[body] = X_IL.linear();
+  cd.kinematics.p_IL[body] = X_IL.translation();
+  if (body == 0)  // the base-world cache is keyed on the configuration's base pose
+    for (auto& cache : cd.base_pair_cache) cache.valid = false;
+  const auto& objs = cm.objects();
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    if (objs[i].body != body) continue;
+    place(objs[i].shape, X_IL.linear(), X_IL.translation(), cd.placed[i]);
+    cd.aabb[i] = aabbOf(cd.placed[i]);
+    cd.fcl_transform_current[i] = false;
+  }
+}
+
 void updateFclObject(const CollisionModel& cm, CollisionData& cd, int object) {
   if (cd.fcl_transform_current[object]) return;
   const GeometryObject& o = cm.objects()[object];

@@ -222,6 +222,12 @@ struct CollisionData {
 /// reading CollisionData or calling pairDistance on the same q.
 void updatePlacements(const CollisionModel& cm, CollisionData& cd, const ConstVectorRef& q);
 
+/// Places the objects of one body at the pose X_IL instead of where the last
+/// update put them (for a question about a body pose no configuration has
+/// yet, such as a tool on its grasp frame); pairDistance then reads it. The
+/// next query's update undoes it.
+void placeBody(const CollisionModel& cm, CollisionData& cd, int body, const Eigen::Isometry3d& X_IL);
+
 /// Brings the FCL object of `object` to the current placement.
 void updateFclObject(const CollisionModel& cm, CollisionData& cd, int object);
 
