@@ -17,6 +17,7 @@
 #include "core/rotation.hpp"
 #include "core/state_file.hpp"
 #include "core/yaml_field.hpp"
+#include "control/scenario.hpp"
 #include "planning/capture_planner.hpp"
 
 namespace {
@@ -76,60 +77,6 @@ json clearanceJson(const ClearanceFigures& c) {
   json out = {{"clear", c.clear}, {"minimum_m", c.overall_minimum}, {"by_category", categories}};
   if (!c.violation.empty()) out["violation"] = c.violation;
   return out;
-}
-
-// A scenario for srexec that tracks the plan on the full plant with the
-// paper's controller (its section 3 gains and torque limits).
-std::string executionScenario(const Model& model, const std::string& robot_file, const CapturePlan& plan,
-                              const RobotState& start) {
-  std::ostringstream s;
-  s.precision(17);
-  const Eigen::Vector4d quat = start.q.segment<4>(3).normalized();
-  s << "# Written by srplan: tracks the plan (trajectory.csv) with the paper's controller\n"
-       "# on the full nonlinear plant. Run: srexec execute.yaml --output DIR\n"
-       "format: srw-scenario/1\n"
-       "name: capture\n"
-       "robot: "
-    << std::filesystem::absolute(robot_file).lexically_normal().string()
-    << "\n"
-       "initial_state:\n"
-       "  base:\n"
-       "    position: ["
-    << start.q[0] << ", " << start.q[1] << ", " << start.q[2]
-    << "]\n"
-       "    attitude_quaternion: ["
-    << quat[0] << ", " << quat[1] << ", " << quat[2] << ", " << quat[3]
-    << "]\n"
-       "  joints:\n"
-       "    unit: rad\n"
-       "    positions: [";
-  for (std::size_t a = 0; a < model.arms.size(); ++a) {
-    s << (a ? ", " : "") << "[";
-    const Arm& arm = model.arms[a];
-    for (std::size_t j = 0; j < arm.bodies.size(); ++j) s << (j ? ", " : "") << start.q[7 + arm.first_joint + j];
-    s << "]";
-  }
-  s << "]\n"
-       "reference:\n"
-       "  trajectory: trajectory.csv\n"
-       "controller:\n"
-       "  gains: {K: 1.5, Lambda: 1}\n"
-       "  control_model: paper\n"
-       "  period: 0.005\n"
-       "  model_update_interval: 0.005\n"
-       "  torque_limits: {base: [100, 100, 100], joints: 50}\n"
-       "simulation:\n"
-       "  duration: "
-    << std::ceil(plan.trajectory->duration()) + 20.0  // whole seconds: a whole number of control periods
-    << "\n"
-       "  plant: full\n"
-       "  integrator: rk4\n"
-       "  step: 0.005\n"
-       "  output_interval: 0.05\n"
-       "analysis:\n"
-       "  settling_band: 1.0e-3\n"
-       "  precision: 1.0e-9\n";
-  return s.str();
 }
 
 // Time histories for the plots: joints, predicted base attitude change,
@@ -230,6 +177,7 @@ int main(int argc, char** argv) {
     options.seed = seed;
     options.planner = samplingPlannerFromName(planner);
     options.duration = duration;
+    options.robot_file = std::filesystem::absolute(start.robot_file).lexically_normal().string();
     const bool progress = !quiet && isatty(fileno(stderr));
     if (progress) options.progress = [](const std::string& stage) { std::fprintf(stderr, "srplan: %s ...\n", stage.c_str()); };
 
@@ -254,7 +202,21 @@ int main(int argc, char** argv) {
                      {"verification", plan.times.verification},
                      {"total", plan.times.total}}}};
     if (plan.status == PlanStatus::Unreachable)
-      report["unreachable"] = {{"arm", model.arms[plan.unreachable_arm].name}, {"distance_m", plan.out_of_reach}};
+      report["unreachable"] = {{"arm", model.arms[plan.unreachable_arm].name},
+                               {"distance_m", plan.out_of_reach},
+                               {"angle_rad", plan.out_of_reach_angle}};
+    if (plan.status == PlanStatus::HandlePenetrates || plan.status == PlanStatus::GraspInCollision)
+      if (plan.unreachable_arm >= 0) report["arm"] = model.arms[plan.unreachable_arm].name;
+    json sets = json::array();
+    for (const ArmGraspSet& set : plan.grasp_sets) {
+      if (set.grid_values == 0) continue;
+      sets.push_back({{"arm", model.arms[set.arm].name},
+                      {"grid_values", set.grid_values},
+                      {"solutions", set.solutions},
+                      {"kept", set.postures.size()},
+                      {"best_score", set.postures.empty() ? json(nullptr) : json(set.postures.front().score)}});
+    }
+    report["grasp_sets"] = {{"free_joint_step_rad", options.grasp_set.free_joint_step}, {"arms", sets}};
     report["sampling"] = {{"solved", plan.sampling.solved},
                           {"tree_states", plan.sampling.tree_states},
                           {"raw_waypoints", plan.sampling.raw_waypoints},
@@ -275,7 +237,11 @@ int main(int argc, char** argv) {
     if (has_trajectory) {
       const JointTrajectory trajectory = planTrajectory(model, plan);
       writeFileAtomically(out.file("trajectory.csv"), formatJointTrajectoryCsv(trajectory));
-      writeFileAtomically(out.file("execute.yaml"), executionScenario(model, start.robot_file, plan, start.state));
+      writeFileAtomically(out.file("execute.yaml"),
+                          formatScenarioYaml(model, plan.execution_scenario, "trajectory.csv",
+                                             "Written by srplan: tracks the plan (trajectory.csv) on the full nonlinear "
+                                             "plant with\nthe controller the plan was verified with. Run: srexec "
+                                             "execute.yaml --output DIR"));
       writeFileAtomically(out.file("history.csv"), historyCsv(model, plan));
       files.insert(files.end(), {"trajectory.csv", "execute.yaml", "history.csv"});
       const double straight_drift = plan.straight_figures.final_drift;
@@ -289,6 +255,18 @@ int main(int argc, char** argv) {
       report["predicted_final_tool_error"] = {{"position_m", plan.final_tool_position_error},
                                               {"angle_rad", plan.final_tool_angle_error}};
       report["clearance"] = clearanceJson(plan.plan_clearance);
+      if (plan.execution.run)
+        report["execution"] = {{"verified", plan.execution.verified},
+                               {"status", plan.execution.status},
+                               {"problem", plan.execution.problem},
+                               {"clearance", clearanceJson(plan.execution.clearance)},
+                               {"peak_tracking_error_rad", plan.execution.peak_tracking_error},
+                               {"final_tool_position_error_m", plan.execution.final_position_error},
+                               {"final_tool_angle_error_rad", plan.execution.final_angle_error},
+                               {"peak_joint_torque_Nm", plan.execution.peak_joint_torque},
+                               {"peak_base_torque_Nm", plan.execution.peak_base_torque},
+                               {"final_drift_rad", plan.execution.final_drift},
+                               {"wall_time_s", plan.execution.wall_time}};
       json straight = figuresJson(plan.straight_figures);
       straight["clearance"] = clearanceJson(plan.straight_clearance);
       report["comparison"] = {

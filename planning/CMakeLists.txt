@@ -13,10 +13,12 @@ add_library(srw_planning
   joint_path.cpp
   configuration_checker.cpp
   inverse_kinematics.cpp
+  grasp_set.cpp
   sampling_planner.cpp
   trajectory_problem.cpp
   trajectory_optimizer.cpp
   trajectory_figures.cpp
+  execution_check.cpp
   capture_planner.cpp
 )
 target_include_directories(srw_planning PUBLIC ${PROJECT_SOURCE_DIR})
@@ -29,7 +31,7 @@ target_include_directories(srw_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 get_target_property(_srw_ipopt_includes PkgConfig::IPOPT INTERFACE_INCLUDE_DIRECTORIES)
 set_target_properties(PkgConfig::IPOPT PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_srw_ipopt_includes}")
 target_link_libraries(srw_planning
-  PUBLIC srw_core srw_collision
+  PUBLIC srw_core srw_collision srw_control
   PRIVATE ${OMPL_LIBRARIES} PkgConfig::IPOPT srw_warnings)
 # ompl.pc and FCL's flags inject older -std= values; our targets set their own.
 set_target_properties(srw_planning PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)

@@ -5,10 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <stdexcept>
 
 #include "core/kinematics.hpp"
+#include "core/parallel.hpp"
 #include "core/rotation.hpp"
 #include "planning/configuration_checker.hpp"
 #include "planning/so3.hpp"
@@ -19,11 +19,14 @@ const char* planStatusName(PlanStatus status) {
   switch (status) {
     case PlanStatus::Success: return "success";
     case PlanStatus::Unreachable: return "unreachable";
+    case PlanStatus::HandlePenetrates: return "handle_penetrates";
     case PlanStatus::TargetOverlapsRobot: return "target_overlaps_robot";
     case PlanStatus::StartInCollision: return "start_in_collision";
     case PlanStatus::GraspInCollision: return "grasp_in_collision";
     case PlanStatus::NoPathWithinBudget: return "no_path_within_budget";
     case PlanStatus::OptimizerNotConverged: return "optimizer_not_converged";
+    case PlanStatus::ExecutionNotVerified: return "execution_not_verified";
+    case PlanStatus::DriftNotReduced: return "drift_not_reduced";
   }
   return "?";
 }
@@ -140,7 +143,7 @@ class Planner {
     plan.c_I = placement_.c_I;
     plan.start_joints = start_;
     plan.base_mode = options_.base_mode;
-    if (checkStart(plan) && findGoals(plan) && sample(plan)) optimizeAndVerify(plan);
+    if (checkStart(plan) && checkHandles(plan) && findGoals(plan) && sample(plan)) optimizeAndVerify(plan);
     plan.times.total = secondsSince(began_);
     return plan;
   }
@@ -186,154 +189,133 @@ class Planner {
   }
 
   // ------------------------------------------------------------ goals
+  // A tool that would sit inside the target (or the base) at its grasp is a
+  // fact about the handle, known before any posture is searched: the last
+  // link's pose there is fixed by the grasp frame alone.
+  bool checkHandles(CapturePlan& plan) {
+    CollisionData cd(*full_);
+    updatePlacements(*full_, cd, configurationWithCenterOfMass(model_, base_, placement_.R_IB, placement_.c_I, start_));
+    const int target_object = full_->objectIndex(target_.geometry.name);
+    for (const Handle& h : target_.handles) {
+      const Arm& arm = model_.arms[h.arm];
+      const int tool_body = arm.bodies.back();
+      Eigen::Isometry3d X_IL = target_.graspPose(h);
+      X_IL.translation() -= X_IL.linear() * arm.p_LTool;
+      placeBody(*full_, cd, tool_body, X_IL);
+      for (int o = 0; o < static_cast<int>(full_->objects().size()); ++o) {
+        if (full_->objects()[o].body != tool_body) continue;
+        for (int other : {target_object, full_->objectIndex(model_.bodies[0].name)}) {
+          const int pair = full_->pairIndex(o, other);
+          if (other < 0 || pair < 0) continue;
+          const PairDistance d = pairDistance(*full_, cd, pair);
+          if (d.distance < -options_.penetration_tolerance) {
+            plan.status = PlanStatus::HandlePenetrates;
+            plan.unreachable_arm = h.arm;
+            plan.message = "the handle of " + arm.name + " puts its tool " + std::to_string(-d.distance) +
+                           " m inside " + full_->objects()[other].name + " at the grasp (" +
+                           full_->pairName(pair) + "): move the handle's point out along its approach";
+            return false;
+          }
+        }
+      }
+    }
+    return true;
+  }
+
   bool findGoals(CapturePlan& plan) {
     const auto t0 = Clock::now();
-    progress("goal configurations (inverse kinematics)");
+    progress("goal configurations (grasp sets)");
     CollisionChecker grasp_checker(*grasp_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
     CollisionChecker full_checker(*full_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
     const int arms = static_cast<int>(model_.arms.size());
-    std::mt19937 rng(options_.seed);
-    // Seeds: the start, the all-zero posture (clamped into the bounds; from
-    // it a target in an arm's plane keeps the solve in that plane) and a
-    // slightly bent one, then random postures.
-    VecX bent = VecX::Zero(model_.nj);  // off the straight arm's singularity
-    for (int j = 0; j < model_.nj; ++j) bent[j] = (j % 2 ? 0.2 : -0.2);
-    std::vector<VecX> seeds{start_, bounds_.clamp(VecX::Zero(model_.nj)), bounds_.clamp(bent)};
-    for (int s = 3; s < options_.ik_seeds; ++s) {
-      VecX seed(model_.nj);
-      for (int j = 0; j < model_.nj; ++j)
-        seed[j] = std::uniform_real_distribution<double>(bounds_.lower[j], bounds_.upper[j])(rng);
-      seeds.push_back(seed);
-    }
-    auto armScore = [&](const VecX& joints, int arm) {
-      const VecX q = configurationWithCenterOfMass(model_, base_, placement_.R_IB, placement_.c_I, joints);
-      const Arm& a = model_.arms[arm];
-      const VecX own = joints.segment(a.first_joint, a.bodies.size());
-      const double to_bound = std::min((own - bounds_.lower.segment(a.first_joint, a.bodies.size())).minCoeff(),
-                                       (bounds_.upper.segment(a.first_joint, a.bodies.size()) - own).minCoeff());
-      // Less travel from the start means a shorter, less disturbing motion.
-      const double travel = (own - start_.segment(a.first_joint, a.bodies.size())).cwiseAbs().maxCoeff();
-      // The arm on its own (self, base, target): clashes with the other arms
-      // are resolved when the arms' choices are combined.
-      const double clear = grasp_checker.clearance(joints, arm, false);
-      const double manip = manipulability(model_, data_, arm, q);
-      return std::min(clear, 0.2) + 0.05 * manip + 0.2 * std::min(to_bound, 0.5) - 0.05 * travel;
-    };
-    std::vector<std::vector<Candidate>> candidates(arms);
-    for (const VecX& seed : seeds) {
-      const IkResult r = solveRobotIk(model_, data_, base_, placement_, grasp_goals_, seed, bounds_);
-      const VecX q = configurationWithCenterOfMass(model_, base_, placement_.R_IB, placement_.c_I, r.joints);
-      for (int a = 0; a < arms; ++a) {
-        if (!grasp_goals_[a]) continue;
-        const Vec6 e = toolPoseError(model_, data_, a, *grasp_goals_[a], q);
-        if (e.head<3>().norm() > 1e-8 || e.tail<3>().norm() > 1e-8) continue;
-        const Arm& arm = model_.arms[a];
-        bool duplicate = false;
-        for (const Candidate& c : candidates[a])
-          duplicate = duplicate || (c.joints.segment(arm.first_joint, arm.bodies.size()) -
-                                    r.joints.segment(arm.first_joint, arm.bodies.size()))
-                                           .norm() < 1e-3;
-        if (!duplicate) candidates[a].push_back({r.joints, armScore(r.joints, a)});
-      }
-    }
-    for (int a = 0; a < arms; ++a) {
-      if (!grasp_goals_[a] || !candidates[a].empty()) continue;
-      // Out of reach: how close the tool points get with the orientation the
-      // handles require (a heavy weight on the rotation error), every arm
-      // reaching at once (the base recoils from all of them).
-      IkOptions oriented;
-      oriented.orientation_length = 100.0;
-      double best = std::numeric_limits<double>::infinity();
-      for (const VecX& seed : seeds) {
-        const IkResult r = solveRobotIk(model_, data_, base_, placement_, grasp_goals_, seed, bounds_, oriented);
-        const VecX q = configurationWithCenterOfMass(model_, base_, placement_.R_IB, placement_.c_I, r.joints);
-        best = std::min(best, toolPoseError(model_, data_, a, *grasp_goals_[a], q).head<3>().norm());
-      }
+    GraspProblem problem;
+    problem.model = &model_;
+    problem.base = placement_;
+    problem.bounds = bounds_;
+    problem.start_joints = start_;
+    problem.grasp = grasp_goals_;
+    problem.pregrasp.assign(arms, std::nullopt);
+    for (const ArmGoal& goal : goals_) problem.pregrasp[goal.arm] = goal.X_IPre;
+    problem.margin = planning_margin_;
+
+    // One arm's set does not depend on another's: in parallel, each with its
+    // own checkers; the result is the same for any number of threads.
+    std::vector<ArmGraspSet> sets(arms);
+    std::vector<int> with_handle;
+    for (int a = 0; a < arms; ++a)
+      if (grasp_goals_[a]) with_handle.push_back(a);
+    parallelFor(static_cast<int>(with_handle.size()), threadCount(options_.threads), [&](int k) {
+      const int a = with_handle[k];
+      auto grasp_copy = grasp_checker.clone();
+      auto full_copy = full_checker.clone();
+      sets[a] = enumerateGraspSet(problem, a, *grasp_copy, *full_copy, options_.grasp_set);
+    });
+    for (int a = 0; a < arms; ++a) sets[a].arm = a;
+    plan.grasp_sets = sets;
+
+    for (int a : with_handle) {
+      const ArmGraspSet& set = sets[a];
+      if (set.reach == ReachKind::Reachable) continue;
       plan.status = PlanStatus::Unreachable;
       plan.unreachable_arm = a;
-      plan.out_of_reach = best < 1e-6 ? 0.0 : best;
-      plan.message = "the handle of " + model_.arms[a].name + " is out of reach" +
-                     (best < 1e-6 ? " (its position is reachable, its orientation is not)"
-                                  : " by " + std::to_string(best) + " m (tool point, at the handle's orientation)");
+      if (set.reach == ReachKind::PositionUnreachable) {
+        plan.out_of_reach = set.position_distance;
+        plan.message = "the handle of " + model_.arms[a].name + " is out of reach by " +
+                       std::to_string(set.position_distance) +
+                       " m: no posture brings the tool point to the handle's point";
+      } else {
+        plan.out_of_reach_angle = set.angle_distance;
+        plan.message = "the handle of " + model_.arms[a].name +
+                       " is out of reach in orientation: the tool point reaches the handle's point, but with it "
+                       "there the tool frame stays at least " +
+                       std::to_string(set.angle_distance * 180.0 / 3.14159265358979323846) +
+                       " deg from the grasp frame";
+      }
       plan.times.goals = secondsSince(t0);
       return false;
     }
-    for (auto& list : candidates)
-      std::sort(list.begin(), list.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
-
-    // Combinations of the arms' best candidates, best total score first: a
-    // combination must be clear as it stands (arm-arm clashes show here);
-    // then the base is re-placed, each arm's self-motion improves its
-    // posture among the others, and the approach must be clear.
-    constexpr std::size_t kPerArm = 4;
-    std::vector<std::vector<std::size_t>> combinations{{}};
-    for (int a = 0; a < arms; ++a) {
-      std::vector<std::vector<std::size_t>> extended;
-      const std::size_t options_a = grasp_goals_[a] ? std::min(kPerArm, candidates[a].size()) : 1;
-      for (const auto& partial : combinations)
-        for (std::size_t k = 0; k < options_a; ++k) {
-          extended.push_back(partial);
-          extended.back().push_back(k);
-        }
-      combinations = std::move(extended);
+    for (int a : with_handle) {
+      if (!sets[a].postures.empty()) continue;
+      plan.status = PlanStatus::GraspInCollision;
+      plan.unreachable_arm = a;
+      plan.message = "none of the " + std::to_string(sets[a].solutions) + " postures of " + model_.arms[a].name +
+                     " at its handle is clear by the margin on its own (the closest: " + sets[a].rejection + ")";
+      plan.times.goals = secondsSince(t0);
+      return false;
     }
-    auto totalScore = [&](const std::vector<std::size_t>& choice) {
-      double sum = 0.0;
-      for (int a = 0; a < arms; ++a)
-        if (grasp_goals_[a]) sum += candidates[a][choice[a]].score;
-      return sum;
-    };
-    std::stable_sort(combinations.begin(), combinations.end(),
-                     [&](const auto& x, const auto& y) { return totalScore(x) > totalScore(y); });
-    std::string last_problem = "every combination of the arms' postures clashes";
-    std::string best_clash;  // the closest pair of the best-scored combination that clashes
-    int refined = 0;
-    for (const auto& choice : combinations) {
-      if (refined >= 6) break;
-      VecX joints = start_;
-      for (int a = 0; a < arms; ++a) {
-        if (!grasp_goals_[a]) continue;
-        const Arm& arm = model_.arms[a];
-        joints.segment(arm.first_joint, arm.bodies.size()) =
-            candidates[a][choice[a]].joints.segment(arm.first_joint, arm.bodies.size());
-      }
-      if (!grasp_checker.isValid(joints)) {
-        if (best_clash.empty()) {
-          CollisionData cd(grasp_checker.collisionModel());
-          const ClearanceResult r = clearance(grasp_checker.collisionModel(), cd, grasp_checker.configuration(joints));
-          if (r.minimum.pair >= 0)
-            best_clash = grasp_checker.collisionModel().pairName(r.minimum.pair) + " at " +
-                         std::to_string(r.minimum.distance) + " m";
-        }
-        continue;
-      }
-      ++refined;
-      IkResult combined = solveRobotIk(model_, data_, base_, placement_, grasp_goals_, joints, bounds_);
+
+    const std::vector<GraspCombination> combinations =
+        bestCombinations(problem, sets, grasp_checker, full_checker, options_.combinations);
+    std::string last_problem;
+    if (combinations.empty()) {
+      GraspCombination best;
+      best.posture.assign(arms, 0);
+      last_problem = "no combination of the arms' postures is clear of each other at the grasp and the pre-grasp "
+                     "(the best-scored one: " +
+                     grasp_checker.closestPair(combinationJoints(problem, sets, best), -1) + ")";
+    }
+    for (const GraspCombination& combination : combinations) {
+      // The sets placed the base with the other arms at their start; every
+      // arm at once moves it by a few centimetres more.
+      const IkResult combined =
+          solveRobotIk(model_, data_, base_, placement_, grasp_goals_, combinationJoints(problem, sets, combination), bounds_);
+      std::vector<VecX> approach;
       if (!combined.converged) {
         last_problem = "the combined inverse kinematics did not converge";
-        continue;
-      }
-      for (int a = 0; a < arms; ++a) {
-        if (!grasp_goals_[a]) continue;
-        const IkResult improved = searchSelfMotion(
-            model_, data_, base_, placement_, grasp_goals_, combined, a, bounds_,
-            [&](const VecX& j) { return grasp_checker.clearance(j, -1) < planning_margin_ ? -1e9 : armScore(j, a); });
-        if (grasp_checker.isValid(improved.joints)) combined = improved;
-      }
-      std::vector<VecX> approach;
-      if (!grasp_checker.isValid(combined.joints)) {
-        last_problem = "the grasp posture is closer than the margin";
+      } else if (!grasp_checker.isValid(combined.joints)) {
+        last_problem = "the best combination, every arm at once, is closer than the margin: " +
+                       grasp_checker.closestPair(combined.joints, -1);
       } else if (approachPath(combined.joints, grasp_checker, full_checker, approach, last_problem)) {
         plan.grasp_joints = combined.joints;
         plan.pregrasp_joints = approach.front();
         plan.approach_path = approach;
+        plan.grasp_combination = combination;
         plan.times.goals = secondsSince(t0);
         return true;
       }
     }
     plan.status = PlanStatus::GraspInCollision;
-    plan.message = "no goal posture clear by the margin: " + last_problem +
-                   (best_clash.empty() ? "" : " (the best-scored one: " + best_clash + ")");
+    plan.message = "no goal posture clear by the margin: " + last_problem;
     plan.times.goals = secondsSince(t0);
     return false;
   }
@@ -496,24 +478,42 @@ class Planner {
       ClearanceFigures clearance = trajectoryClearanceFigures(*full_, *grasp_, samples, t_pre * factor,
                                                               verificationMargin(), options_.resolution);
       plan.times.verification += secondsSince(t_verify);
+      double shortfall = verificationMargin() - clearance.overall_minimum;
       if (clearance.clear) {
         plan.time_scale = factor;
         plan.pregrasp_time = t_pre * factor;
         plan.plan_samples = std::move(samples);
         plan.plan_clearance = std::move(clearance);
-        result = std::move(scaled);
-        break;
+        progress("verification (the executed motion, full plant)");
+        const auto t_execute = Clock::now();
+        verifyExecution(plan);
+        plan.times.verification += secondsSince(t_execute);
+        executed_ = std::move(scaled);
+        if (plan.execution.verified) {
+          result = std::move(executed_);
+          break;
+        }
+        shortfall = verificationMargin() - plan.execution.clearance.overall_minimum;
+        plan.message = "execution check failed (" + plan.execution.problem + ")";
+      } else {
+        plan.message = "clearance re-check failed (" + clearance.violation + ")";
       }
       // Raise the margin by the shortfall and try once more from here.
-      nlp_margin += std::max(verificationMargin() - clearance.overall_minimum, 0.0) + 0.005;
-      plan.message = "clearance re-check failed (" + clearance.violation + "); optimised again with margin " +
-                     std::to_string(nlp_margin) + " m";
+      nlp_margin += std::max(shortfall, 0.0) + 0.005;
+      plan.message += "; optimised again with margin " + std::to_string(nlp_margin) + " m";
     }
     plan.times.optimization = secondsSince(t0) - plan.times.verification;
 
     if (result) {
       plan.trajectory = std::move(result);
       plan.status = PlanStatus::Success;
+      plan.message.clear();
+    } else if (executed_) {
+      // Planned and clear as planned, but the executor does not do it: the
+      // trajectory goes out for inspection, flagged.
+      plan.trajectory = std::move(executed_);
+      plan.status = PlanStatus::ExecutionNotVerified;
+      plan.message = "the executed motion falls short: " + plan.execution.problem;
     } else {
       // Fallback: the sampled path and the approach, rest-to-rest, with the
       // base held (the path was checked at the start attitude).
@@ -536,8 +536,35 @@ class Planner {
       plan.plan_clearance = trajectoryClearanceFigures(*full_, *grasp_, plan.plan_samples, plan.pregrasp_time,
                                                        verificationMargin(), options_.resolution);
       plan.times.verification += secondsSince(t_verify);
+      RobotState start;
+      start.q = start_q_;
+      start.u = VecX::Zero(model_.nv);
+      plan.execution_scenario = executionScenario(model_, options_.robot_file, start, planTrajectory(model_, plan),
+                                                  torque_limit_, options_.base_torque_limit, options_.execution);
     }
     figures(plan);
+    if (plan.status == PlanStatus::Success && options_.base_mode == BaseMode::Free &&
+        plan.plan_figures.final_drift > std::max(options_.drift_reduction * plan.straight_figures.final_drift,
+                                                 options_.drift_floor)) {
+      plan.status = PlanStatus::DriftNotReduced;
+      plan.message = "the plan's final drift " + std::to_string(plan.plan_figures.final_drift) +
+                     " rad is not 1/" + std::to_string(static_cast<int>(std::lround(1.0 / options_.drift_reduction))) +
+                     " of straight interpolation's " + std::to_string(plan.straight_figures.final_drift) + " rad";
+    }
+  }
+
+  // Runs the trajectory through the executor it is handed to and checks the
+  // executed motion (execution_check.hpp).
+  void verifyExecution(CapturePlan& plan) {
+    RobotState start;
+    start.q = start_q_;
+    start.u = VecX::Zero(model_.nv);
+    plan.execution_scenario = executionScenario(model_, options_.robot_file, start, planTrajectory(model_, plan),
+                                                torque_limit_, options_.base_torque_limit, options_.execution);
+    std::vector<GraspGoal> goals;
+    for (const ArmGoal& g : goals_) goals.push_back({g.arm, g.X_IG});
+    plan.execution = checkExecution(model_, plan.execution_scenario, *full_, *grasp_, plan.pregrasp_time,
+                                    verificationMargin(), options_.resolution, goals, options_.execution);
   }
 
   void figures(CapturePlan& plan) {
@@ -577,6 +604,7 @@ class Planner {
   std::vector<std::optional<Eigen::Isometry3d>> grasp_goals_;
   std::vector<ArmGoal> goals_;
   VecX last_x_;
+  std::unique_ptr<JointPath> executed_;  // the last trajectory the executor ran
 };
 
 }  // namespace
@@ -604,7 +632,7 @@ Vec3 rollPitchYawRates(const Vec3& rpy, const Vec3& w_IB_B) {
 }  // namespace
 
 JointTrajectory planTrajectory(const Model& model, const CapturePlan& plan) {
-  if (!plan.trajectory) throw std::invalid_argument("planTrajectory: the plan has no trajectory");
+  if (plan.plan_samples.time.empty()) throw std::invalid_argument("planTrajectory: the plan has no trajectory");
   const TrajectorySamples& s = plan.plan_samples;
   const int n = static_cast<int>(s.time.size());
   JointTrajectory trajectory;

@@ -41,6 +41,8 @@
 #include "core/joint_trajectory.hpp"
 #include "core/state_file.hpp"
 #include "planning/capture_target.hpp"
+#include "planning/execution_check.hpp"
+#include "planning/grasp_set.hpp"
 #include "planning/sampling_planner.hpp"
 #include "planning/trajectory_figures.hpp"
 #include "planning/trajectory_optimizer.hpp"
@@ -49,12 +51,15 @@ namespace srw {
 
 enum class PlanStatus {
   Success,
-  Unreachable,             ///< a handle is out of reach (distance given)
+  Unreachable,             ///< no posture of an arm attains its handle's frame (position or orientation, by how much)
+  HandlePenetrates,        ///< a handle puts its tool inside the target or the base at the grasp
   TargetOverlapsRobot,     ///< the target intersects the robot in the start state
   StartInCollision,        ///< the start state collides with itself
   GraspInCollision,        ///< reachable, but no goal posture is clear by the margin
   NoPathWithinBudget,      ///< the sampling stage found no path in its time
   OptimizerNotConverged,   ///< Ipopt failed: the trajectory is the sampled path, time-parameterised (base held)
+  ExecutionNotVerified,    ///< planned, but the executed motion is not clear or does not end at the grasp
+  DriftNotReduced,         ///< free base: verified, but the drift is not 20x below straight interpolation's
 };
 /// "success", "unreachable", "target_overlaps_robot", ...
 const char* planStatusName(PlanStatus status);
@@ -78,7 +83,15 @@ struct CapturePlannerOptions {
   double torque_safety = 0.6;    ///< fraction of the torque limits the plan may use
   double duration = 0.0;         ///< [s]; 0: from the path and the rate limits
   double approach_speed = 0.05;  ///< nominal tool speed on the approach [m/s]
-  int ik_seeds = 10;             ///< restarts of the inverse kinematics
+  int ik_seeds = 10;             ///< unused by the goal stage since it enumerates the grasp sets (kept for callers)
+  GraspSetOptions grasp_set;     ///< the grasp sets' grid, seeds and score weights
+  int combinations = 32;         ///< best combinations of the arms' postures tried in turn
+  /// [m] a tool may touch its target at the grasp, not sink into it deeper
+  /// than this (the handle is refused before planning).
+  double penetration_tolerance = 1e-3;
+  /// Threads for independent work (the arms' grasp sets); 0: the hardware's.
+  /// Results do not depend on it.
+  int threads = 0;
   int control_points = 16;
   int subsamples = 2;
   OptimizerOptions optimizer;
@@ -90,6 +103,14 @@ struct CapturePlannerOptions {
     s.weight_smoothness = 0.1;
     return s;
   }
+  /// How the plan is executed and verified (execute.yaml's controller).
+  ExecutionOptions execution;
+  /// Free base: the plan's final drift must be at most this share of the
+  /// straight interpolation's, or below `drift_floor`, else DriftNotReduced.
+  double drift_reduction = 1.0 / 20.0;
+  double drift_floor = 1e-5;  ///< [rad]
+  /// Robot file recorded in the execution scenario (for execute.yaml).
+  std::string robot_file;
   /// Progress messages (stage names), or empty.
   std::function<void(const std::string&)> progress;
 };
@@ -101,14 +122,17 @@ struct StageTimes {
 struct CapturePlan {
   PlanStatus status = PlanStatus::Success;
   std::string message;
-  int unreachable_arm = -1;
-  double out_of_reach = 0.0;        ///< [m]: how far the tool stays from the handle at best
+  int unreachable_arm = -1;         ///< the arm an Unreachable, HandlePenetrates or GraspInCollision names
+  double out_of_reach = 0.0;        ///< [m]: how far the tool point stays from the handle's point at best
+  double out_of_reach_angle = 0.0;  ///< [rad]: the point attained, how far the tool frame stays from the grasp frame
   StageTimes times;
 
   BaseMode base_mode = BaseMode::Free;  ///< of the trajectory (the fallback is held)
   Mat3 R_IB0 = Mat3::Identity();
   Vec3 c_I = Vec3::Zero();
   VecX start_joints, pregrasp_joints, grasp_joints;
+  std::vector<ArmGraspSet> grasp_sets;   ///< per arm (empty for an arm without a handle)
+  GraspCombination grasp_combination;    ///< the postures the goal came from
   std::vector<VecX> sampled_path;   ///< start -> pre-grasp (simplified)
   std::vector<VecX> approach_path;  ///< pre-grasp -> grasp
   double pregrasp_time = 0.0;       ///< in the written trajectory [s]
@@ -129,6 +153,11 @@ struct CapturePlan {
   TrajectorySamples plan_samples;
   double final_tool_position_error = 0.0;  ///< worst arm, predicted [m]
   double final_tool_angle_error = 0.0;     ///< worst arm, predicted [rad]
+
+  /// The executor's run of the trajectory and what it did (when a
+  /// trajectory passed the planned checks).
+  Scenario execution_scenario;
+  ExecutionCheck execution;
 };
 
 /// Plans a capture. `start` must be at rest (std::invalid_argument

@@ -29,26 +29,62 @@ bool CollisionChecker::isMotionValid(const VecX& from, const VecX& to) {
   return result.status == MotionStatus::Free;
 }
 
-double CollisionChecker::clearance(const VecX& joints, int arm, bool other_arms) {
+namespace {
+
+// Whether a checked pair is one that clearance(joints, arm, other_arms) looks at.
+bool selected(const CollisionModel& cm, const CollisionPair& pair, int arm, bool other_arms) {
+  const int arm_a = cm.objects()[pair.first].arm, arm_b = cm.objects()[pair.second].arm;
+  if (arm >= 0 && arm_a != arm && arm_b != arm) return false;
+  return other_arms || arm_a < 0 || arm_b < 0 || arm_a == arm_b;
+}
+
+}  // namespace
+
+PairDistance CollisionChecker::closest(const VecX& joints, int arm, bool other_arms) {
   const VecX q = configuration(joints);
-  if (arm < 0) {
-    ClearanceOptions options;
-    options.per_category = false;
-    return srw::clearance(cm_, cd_, q, options).minimum.distance;
-  }
   updatePlacements(cm_, cd_, q);
-  double best = std::numeric_limits<double>::infinity();
-  const auto& objects = cm_.objects();
+  PairDistance best;
   const auto& pairs = cm_.pairs();
   for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const int arm_a = objects[pairs[p].first].arm, arm_b = objects[pairs[p].second].arm;
-    if (arm_a != arm && arm_b != arm) continue;
-    if (!other_arms && arm_a >= 0 && arm_b >= 0 && arm_a != arm_b) continue;
+    if (!selected(cm_, pairs[p], arm, other_arms)) continue;
     const double gap_squared = aabbGapSquared(cd_.aabb[pairs[p].first], cd_.aabb[pairs[p].second]);
-    if (gap_squared > 0.0 && best > 0.0 && gap_squared >= best * best) continue;
-    best = std::min(best, pairDistance(cm_, cd_, static_cast<int>(p)).distance);
+    if (gap_squared > 0.0 && best.distance > 0.0 && gap_squared >= best.distance * best.distance) continue;
+    const PairDistance d = pairDistance(cm_, cd_, static_cast<int>(p));
+    if (d.distance < best.distance) best = d;
   }
   return best;
+}
+
+double CollisionChecker::clearance(const VecX& joints, int arm, bool other_arms) {
+  if (arm < 0 && other_arms) {
+    ClearanceOptions options;
+    options.per_category = false;
+    return srw::clearance(cm_, cd_, configuration(joints), options).minimum.distance;
+  }
+  return closest(joints, arm, other_arms).distance;
+}
+
+std::string CollisionChecker::closestPair(const VecX& joints, int arm, bool other_arms) {
+  const PairDistance d = closest(joints, arm, other_arms);
+  if (d.pair < 0) return "(no pair)";
+  return cm_.pairName(d.pair) + " at " + std::to_string(d.distance) + " m";
+}
+
+bool CollisionChecker::armsClear(const VecX& joints, int arm_a, int arm_b) {
+  updatePlacements(cm_, cd_, configuration(joints));
+  const double margin_squared = options_.margin * options_.margin;
+  for (const CollisionModel::Block& block : cm_.blocks()) {
+    const bool between = (block.group_a == 1 + arm_a && block.group_b == 1 + arm_b) ||
+                         (block.group_a == 1 + arm_b && block.group_b == 1 + arm_a);
+    if (!between) continue;
+    if (aabbGapSquared(cd_.group_aabb[block.group_a], cd_.group_aabb[block.group_b]) > margin_squared) return true;
+    for (int p = block.begin; p < block.end; ++p) {
+      const CollisionPair& pair = cm_.pairs()[p];
+      if (aabbGapSquared(cd_.aabb[pair.first], cd_.aabb[pair.second]) > margin_squared) continue;
+      if (pairDistance(cm_, cd_, p).distance < options_.margin) return false;
+    }
+  }
+  return true;
 }
 
 std::unique_ptr<ConfigurationChecker> CollisionChecker::clone() const {

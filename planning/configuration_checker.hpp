@@ -7,6 +7,7 @@
 /// conservation puts it: attitude fixed (the start's), position such that the
 /// system centre of mass stays at its start (base_motion.hpp).
 #include <memory>
+#include <string>
 
 #include "collision/clearance.hpp"
 #include "collision/motion_check.hpp"
@@ -28,6 +29,12 @@ class ConfigurationChecker {
   /// pair when arm < 0) [m]; with `other_arms` false, leaving out the pairs
   /// with the other arms (an arm's posture judged on its own).
   virtual double clearance(const VecX& joints, int arm = -1, bool other_arms = true) = 0;
+  /// True when every checked pair between arm `arm_a`'s and arm `arm_b`'s
+  /// objects is at least the margin apart.
+  virtual bool armsClear(const VecX& joints, int arm_a, int arm_b) = 0;
+  /// The closest pair as clearance() selects it, with its distance, for
+  /// messages ("arm1/link7 - target at 0.012 m").
+  virtual std::string closestPair(const VecX& joints, int arm = -1, bool other_arms = true) = 0;
   /// An independent checker for another thread (shares the geometry).
   virtual std::unique_ptr<ConfigurationChecker> clone() const = 0;
 
@@ -48,6 +55,8 @@ class CollisionChecker : public ConfigurationChecker {
   bool isValid(const VecX& joints) override;
   bool isMotionValid(const VecX& from, const VecX& to) override;
   double clearance(const VecX& joints, int arm = -1, bool other_arms = true) override;
+  bool armsClear(const VecX& joints, int arm_a, int arm_b) override;
+  std::string closestPair(const VecX& joints, int arm = -1, bool other_arms = true) override;
   std::unique_ptr<ConfigurationChecker> clone() const override;
 
   /// The full configuration (size nq) of a joint vector.
@@ -56,6 +65,8 @@ class CollisionChecker : public ConfigurationChecker {
   const CollisionModel& collisionModel() const { return cm_; }
 
  private:
+  /// The closest of the pairs clearance(joints, arm, other_arms) looks at.
+  PairDistance closest(const VecX& joints, int arm, bool other_arms);
   const CollisionModel& cm_;
   CollisionData cd_;
   BaseMotionData base_;
