@@ -20,6 +20,7 @@
 #include "core/state_file.hpp"
 #include "planning/capture_planner.hpp"
 #include "planning/so3.hpp"
+#include "tests/support/capture_battery.hpp"
 #include "tests/support/reference_robot.hpp"
 
 namespace srw {
@@ -238,14 +239,16 @@ TEST(CapturePlanner, OutOfReachIsUnreachableWithItsDistance) {
   EXPECT_EQ(p.plan.status, PlanStatus::Unreachable);
   EXPECT_FALSE(p.plan.trajectory);
   ASSERT_GE(p.plan.unreachable_arm, 0);
-  // Bounds independent of the planner: the handles (x = 4.6 m) are at least
-  // 4.6 - 3.27 m beyond the farthest any tool point gets along +x, and no
-  // farther than from where the tool starts.
-  EXPECT_GE(p.plan.out_of_reach, 4.6 - 3.27);
+  // Bounds independent of the planner: no closer than the handle's distance
+  // from the arm's first joint less the chain's length and the base's
+  // largest recoil, and no farther than from where the tool starts.
   Data data(robot());
-  forwardKinematics(robot(), data, stowed().q);
   const Handle* h = p.target.handleOfArm(p.plan.unreachable_arm);
   ASSERT_TRUE(h);
+  const double gap = (p.target.graspPose(*h).translation() -
+                      testing::firstJointPosition(robot(), data, h->arm, stowed().q)).norm();
+  EXPECT_GE(p.plan.out_of_reach, gap - testing::armReach(robot(), h->arm) - testing::baseRecoilBound(robot()));
+  forwardKinematics(robot(), data, stowed().q);
   EXPECT_LE(p.plan.out_of_reach,
             (toolPose(robot(), data, h->arm).translation() - p.target.graspPose(*h).translation()).norm());
 }

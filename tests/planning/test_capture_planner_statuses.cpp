@@ -1,5 +1,6 @@
 // The capture planner's failure statuses not provoked elsewhere:
-// start_in_collision, grasp_in_collision and no_path_within_budget, each on
+// start_in_collision, handle_penetrates (a tool link inside the base) and
+// no_path_within_budget, each on
 // the reference robot with a case built so that the status follows from the
 // geometry alone. The geometry is checked independently of the planner (core
 // kinematics and simple point-segment distances, and the collision library
@@ -189,7 +190,7 @@ handles:
   - {arm: arm1, point: [-0.35, 0.0, 0.0], approach: [1, 0, 0], tool_x: [0, 0, 1], standoff: 0.15}
 )";
 
-TEST(CapturePlannerStatuses, HandleWhoseToolLinkMustBeInsideTheBaseIsGraspInCollision) {
+TEST(CapturePlannerStatuses, HandleWhoseToolLinkMustBeInsideTheBaseIsRefused) {
   const Model& model = robot();
   const testing::TemporaryDirectory dir("srw_test_grasp_in_collision");
   const CaptureTarget target = loadCaptureTarget(model, dir.write("target.yaml", kGraspThroughTheBase));
@@ -241,17 +242,17 @@ TEST(CapturePlannerStatuses, HandleWhoseToolLinkMustBeInsideTheBaseIsGraspInColl
   CapturePlannerOptions options;
   options.seed = 1;
   const CapturePlan plan = planCapture(model, target, stowed(), options);
-  EXPECT_EQ(plan.status, PlanStatus::GraspInCollision) << planStatusName(plan.status) << ": " << plan.message;
+  // Link 7's pose at the grasp is fixed by the grasp frame alone, so the
+  // handle is refused before any posture is searched, naming it.
+  EXPECT_EQ(plan.status, PlanStatus::HandlePenetrates) << planStatusName(plan.status) << ": " << plan.message;
   EXPECT_FALSE(plan.trajectory);
-  // Reachable: not reported as out of reach.
-  EXPECT_EQ(plan.unreachable_arm, -1);
+  EXPECT_EQ(plan.unreachable_arm, 0);
   EXPECT_EQ(plan.out_of_reach, 0.0);
-  EXPECT_NE(plan.message.find("margin"), std::string::npos) << plan.message;
-  // ... and names a clash of the best-scored postures: arm 1 in the base
-  // (which of its links is deepest depends on the inverse kinematics).
-  EXPECT_NE(plan.message.find("base - arm1/link"), std::string::npos) << plan.message;
-  // No goal was accepted, so no sampling ran.
+  EXPECT_NE(plan.message.find("arm1"), std::string::npos) << plan.message;
+  EXPECT_NE(plan.message.find("inside base"), std::string::npos) << plan.message;
+  // No goal was searched, so no sampling ran.
   EXPECT_EQ(plan.grasp_joints.size(), 0);
+  EXPECT_TRUE(plan.grasp_sets.empty());
   EXPECT_TRUE(plan.sampled_path.empty());
   EXPECT_EQ(plan.sampling.tree_states, 0);
 }

@@ -109,7 +109,10 @@ TEST(Srplan, UnreachableTargetExitsOneWithoutTrajectory) {
   EXPECT_FALSE(fs::exists(out + "/trajectory.csv"));
   const nlohmann::json report = readJson(out + "/report.json");
   EXPECT_EQ(report["status"], "unreachable");
-  EXPECT_GE(report["unreachable"]["distance_m"].get<double>(), 4.6 - 3.27);
+  // The handles at x = 4.6 m are beyond any posture: the mounts sit at
+  // x = 0.65 m, a chain (the digest's offsets and tool point) is 2.97 m long
+  // and the base recoils by at most 3 x 70 kg x 2 x 2.97 m / 3810 kg < 0.33 m.
+  EXPECT_GE(report["unreachable"]["distance_m"].get<double>(), 4.6 - 0.65 - 2.97 - 0.33);
 }
 
 TEST(Srplan, StartFromAScenarioUsesItsRobot) {
