@@ -19,6 +19,14 @@ find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# urdfdom (Debian: liburdfdom-dev) ships only a CMake config; it finds its
+# own dependencies (urdfdom_headers, console_bridge, tinyxml) and defines
+# imported targets urdfdom::urdfdom_model etc.
+find_package(urdfdom REQUIRED CONFIG)
+if(NOT TARGET urdfdom::urdfdom_model)
+  message(FATAL_ERROR "urdfdom found at ${urdfdom_DIR} but without the urdfdom::urdfdom_model target")
+endif()
+find_program(SRW_CHECK_URDF check_urdf)  # liburdfdom-tools; the export tests run it when present
 
 # MuJoCo is a cross-check only: tests and benchmarks, never libraries or apps.
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)

@@ -18,6 +18,8 @@
 #include "core/model_export.hpp"
 #include "core/output_file.hpp"
 #include "core/robot_file.hpp"
+#include "core/robot_file_export.hpp"
+#include "core/urdf_import.hpp"
 #include "core/rotation.hpp"
 #include "core/state_file.hpp"
 
@@ -198,23 +200,38 @@ int main(int argc, char** argv) {
       "srmodel: inspect a space-robot model.\n"
       "  srmodel ROBOT                       summary of the robot file\n"
       "  srmodel ROBOT --state STATE         M, Q_N, momenta, energy, tool poses as JSON\n"
-      "  srmodel ROBOT --export-mjcf F --export-urdf G\n"
+      "  srmodel ROBOT --export-mjcf F --export-urdf G [--export-srdf H]\n"
+      "  srmodel --import-urdf URDF --output ROBOT   convert a URDF robot to a robot file\n"
       "  srmodel ROBOT --state STATE --drift SECONDS --output DIR   free-drift simulation\n"
       "Exit codes: 0 ok, 2 bad input, 3 internal error."};
-  std::string robot_file, state_file, mjcf_file, urdf_file, output_dir;
+  std::string robot_file, state_file, mjcf_file, urdf_file, srdf_file, import_urdf, output_dir;
   double drift_seconds = 0.0;
   bool quiet = false;
-  app.add_option("robot", robot_file, "robot file (YAML, srw-robot/1)")->required();
+  app.add_option("robot", robot_file, "robot file (YAML, srw-robot/1)");
   app.add_option("--state", state_file, "state file (YAML, srw-state/1)");
   app.add_option("--export-mjcf", mjcf_file, "write the model as MuJoCo MJCF");
   app.add_option("--export-urdf", urdf_file, "write the model as URDF");
+  app.add_option("--export-srdf", srdf_file, "write the SRDF (MoveIt) that goes with the URDF");
+  app.add_option("--import-urdf", import_urdf, "read a whole robot from URDF (root link = base) and write it to --output");
   app.add_option("--drift", drift_seconds, "simulate free drift for this many seconds (needs --state, --output)");
-  app.add_option("--output", output_dir, "output directory for --drift");
+  app.add_option("--output", output_dir, "output directory for --drift; robot file for --import-urdf");
   app.add_flag("--quiet", quiet, "no progress or summary lines");
   if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;
 
   return srw::apps::runApp("srmodel", [&] {
     // Everything is read and checked before anything is written.
+    if (!import_urdf.empty()) {
+      if (output_dir.empty()) throw std::invalid_argument("--import-urdf needs --output ROBOT.yaml");
+      if (!robot_file.empty()) throw std::invalid_argument("--import-urdf takes no robot file");
+      const srw::UrdfRobot imported = srw::importUrdfRobot(import_urdf);
+      for (const std::string& warning : imported.warnings) std::cerr << "srmodel: warning: " << warning << "\n";
+      srw::writeFileAtomically(output_dir, srw::exportRobotFile(imported.model, imported.warnings));
+      if (!quiet)
+        std::printf("srmodel: %s: %zu arms, %d joints -> %s\n", import_urdf.c_str(), imported.model.arms.size(),
+                    imported.model.nj, output_dir.c_str());
+      return srw::apps::kExitOk;
+    }
+    if (robot_file.empty()) throw std::invalid_argument("a robot file is required (or --import-urdf)");
     if (drift_seconds < 0.0) throw std::invalid_argument("--drift: must be positive");
     if (drift_seconds > 0.0 && (state_file.empty() || output_dir.empty()))
       throw std::invalid_argument("--drift needs --state and --output");
@@ -223,10 +240,11 @@ int main(int argc, char** argv) {
     if (!state_file.empty()) state = srw::loadStateFile(model, state_file);
     if (!mjcf_file.empty()) srw::writeFileAtomically(mjcf_file, srw::exportMjcf(model));
     if (!urdf_file.empty()) srw::writeFileAtomically(urdf_file, srw::exportUrdf(model));
+    if (!srdf_file.empty()) srw::writeFileAtomically(srdf_file, srw::exportSrdf(model));
     if (drift_seconds > 0.0) return drift(model, *state, drift_seconds, output_dir, quiet);
     if (state) {
       std::cout << evaluate(model, *state).dump(2) << "\n";
-    } else if (mjcf_file.empty() && urdf_file.empty()) {
+    } else if (mjcf_file.empty() && urdf_file.empty() && srdf_file.empty()) {
       printSummary(model, std::cout);
     }
     return srw::apps::kExitOk;

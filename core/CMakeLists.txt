@@ -13,7 +13,9 @@ add_library(srw_core
   joint_trajectory.cpp
   yaml_field.cpp
   robot_file.cpp
+  robot_file_export.cpp
+  urdf_import.cpp
 )
 target_include_directories(srw_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(srw_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE srw_warnings)
+target_link_libraries(srw_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE srw_warnings urdfdom::urdfdom_model)
 target_compile_features(srw_core PUBLIC cxx_std_17)

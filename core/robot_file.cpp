@@ -2,10 +2,13 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 #include <set>
 #include <sstream>
 
 #include "core/rotation.hpp"
+#include "core/urdf_import.hpp"
 #include "core/yaml_field.hpp"
 
 namespace srw {
@@ -133,6 +136,39 @@ void readMassProperties(const YamlField& map, Body& body, bool default_about_ori
                                inertia.file(), inertia.path());
 }
 
+// arms[i].urdf: {file, base_link, tip_link}: the arm's links from a URDF
+// (core/urdf_import.hpp), base_link placed at the mount. The tool point, if
+// given, is in the tip_link frame; the arm's joint_limits fill the limits
+// the URDF does not give. Warnings (what the URDF loses) go to stderr.
+void appendUrdfArm(const YamlField& urdf, const Vec3& p_BMount, const Mat3& R_BMount, const JointLimits& arm_limits,
+                   const std::optional<YamlField>& tool_point, Model& model, Arm& arm, std::set<std::string>& link_names) {
+  urdf.allowOnly({"file", "base_link", "tip_link"});
+  std::filesystem::path file = urdf["file"].string();
+  if (file.is_relative()) file = std::filesystem::path(urdf.file()).parent_path() / file;
+  const UrdfChain chain = readUrdfChain(file.string(), urdf["base_link"].string(), urdf["tip_link"].string());
+  for (const std::string& warning : chain.warnings) std::cerr << "warning: " << warning << "\n";
+  const int first = static_cast<int>(model.bodies.size());
+  for (const Body& link : chain.links) {
+    Body body = link;
+    link_names.insert(link.name);
+    body.name = arm.name + "/" + link.name;
+    body.arm = static_cast<int>(model.arms.size());
+    body.parent = link.parent < 0 ? 0 : first + link.parent;
+    if (link.parent < 0) {
+      body.p_PJ = p_BMount + R_BMount * link.p_PJ;
+      body.R_PJ = R_BMount * link.R_PJ;
+    }
+    JointLimits& limits = body.limits;
+    if (!limits.position_min) limits.position_min = arm_limits.position_min;
+    if (!limits.position_max) limits.position_max = arm_limits.position_max;
+    if (!limits.rate) limits.rate = arm_limits.rate;
+    if (!limits.torque) limits.torque = arm_limits.torque;
+    arm.bodies.push_back(static_cast<int>(model.bodies.size()));
+    model.bodies.push_back(body);
+  }
+  arm.p_LTool = chain.p_LastTip + chain.R_LastTip * (tool_point ? tool_point->vec3() : Vec3::Zero());
+}
+
 }  // namespace
 
 Mat3 centralInertia(double mass, const Vec3& p_LCm, const Mat3& I, bool about_origin,
@@ -186,7 +222,7 @@ Model loadRobotFile(const std::string& file_name) {
   std::set<std::string> arm_names;
   for (std::size_t a = 0; a < arms.size(); ++a) {
     const YamlField arm_field = arms.at(a);
-    arm_field.allowOnly({"name", "mount", "tool_point", "joint_limits", "allowed_collisions", "links"});
+    arm_field.allowOnly({"name", "mount", "tool_point", "joint_limits", "allowed_collisions", "links", "urdf"});
     Arm arm;
     arm.name = arm_field["name"].string();
     if (!arm_names.insert(arm.name).second) arm_field["name"].fail("duplicate arm name '" + arm.name + "'");
@@ -194,34 +230,41 @@ Model loadRobotFile(const std::string& file_name) {
     mount.allowOnly({"position", "rpy_deg", "quaternion"});
     const Vec3 p_BMount = mount["position"].vec3();
     const Mat3 R_BMount = readOrientation(mount, "mount");
-    arm.p_LTool = arm_field["tool_point"].vec3();
     arm.first_joint = static_cast<int>(model.bodies.size()) - 1;
     JointLimits arm_limits;
     if (auto limits = arm_field.optional("joint_limits")) arm_limits = readLimits(*limits, arm_limits);
-
-    const YamlField links = arm_field["links"];
-    if (links.size() == 0) links.fail("an arm needs at least one link");
     std::set<std::string> link_names;
-    for (std::size_t j = 0; j < links.size(); ++j) {
-      const YamlField link = links.at(j);
-      link.allowOnly({"name", "joint", "mass", "com", "static_moment", "inertia", "collision"});
-      Body body;
-      const std::string link_name = link["name"].string();
-      if (!link_names.insert(link_name).second) link["name"].fail("duplicate link name '" + link_name + "'");
-      body.name = arm.name + "/" + link_name;
-      body.arm = static_cast<int>(a);
-      body.parent = j == 0 ? 0 : static_cast<int>(model.bodies.size()) - 1;
-      const YamlField joint = link["joint"];
-      joint.allowOnly({"offset", "axis", "limits"});
-      const Vec3 offset = joint["offset"].vec3();
-      body.p_PJ = j == 0 ? Vec3(p_BMount + R_BMount * offset) : offset;
-      body.R_PJ = j == 0 ? R_BMount : Mat3::Identity();
-      body.axis_L = readAxis(joint["axis"], "joint axis");
-      body.limits = joint.has("limits") ? readLimits(joint["limits"], arm_limits) : arm_limits;
-      readMassProperties(link, body, /*default_about_origin=*/true);
-      if (auto collision = link.optional("collision")) body.collision = readCollision(*collision);
-      arm.bodies.push_back(static_cast<int>(model.bodies.size()));
-      model.bodies.push_back(body);
+    if (auto urdf = arm_field.optional("urdf")) {
+      if (arm_field.has("links")) arm_field.fail("give either 'links' or 'urdf', not both");
+      appendUrdfArm(*urdf, p_BMount, R_BMount, arm_limits, arm_field.optional("tool_point"), model, arm, link_names);
+    } else {
+      arm.p_LTool = arm_field["tool_point"].vec3();
+      const YamlField links = arm_field["links"];
+      if (links.size() == 0) links.fail("an arm needs at least one link");
+      for (std::size_t j = 0; j < links.size(); ++j) {
+        const YamlField link = links.at(j);
+        link.allowOnly({"name", "joint", "mass", "com", "static_moment", "inertia", "collision"});
+        Body body;
+        const std::string link_name = link["name"].string();
+        if (!link_names.insert(link_name).second) link["name"].fail("duplicate link name '" + link_name + "'");
+        body.name = arm.name + "/" + link_name;
+        body.arm = static_cast<int>(a);
+        body.parent = j == 0 ? 0 : static_cast<int>(model.bodies.size()) - 1;
+        const YamlField joint = link["joint"];
+        joint.allowOnly({"offset", "axis", "limits", "rpy_deg", "quaternion"});
+        const Vec3 offset = joint["offset"].vec3();
+        // Optional: the joint frame's axes in the parent at q = 0 (a URDF
+        // joint origin's rpy); the axis is given in that frame.
+        const Mat3 R_joint = readOrientation(joint, "joint");
+        body.p_PJ = j == 0 ? Vec3(p_BMount + R_BMount * offset) : offset;
+        body.R_PJ = j == 0 ? Mat3(R_BMount * R_joint) : R_joint;
+        body.axis_L = readAxis(joint["axis"], "joint axis");
+        body.limits = joint.has("limits") ? readLimits(joint["limits"], arm_limits) : arm_limits;
+        readMassProperties(link, body, /*default_about_origin=*/true);
+        if (auto collision = link.optional("collision")) body.collision = readCollision(*collision);
+        arm.bodies.push_back(static_cast<int>(model.bodies.size()));
+        model.bodies.push_back(body);
+      }
     }
     if (auto allowed = arm_field.optional("allowed_collisions")) {
       for (std::size_t p = 0; p < allowed->size(); ++p) {
