@@ -29,7 +29,7 @@ std::string escapeXml(const std::string& text) {
 // body "arm1/link1" -> link "arm1_link1" ('/' becomes '_': ROS tools and
 // SDFormat read '/' as a namespace separator), its joint "arm1_joint1"
 // (k-th joint of the arm, 1-based), tool point "arm1_tool" with joint
-// "arm1_tool_joint". Links and joints share one name space (SDFormat
+// "arm1_tool_joint" (the tool link's name + "_joint"). Links and joints share one name space (SDFormat
 // refuses a joint named like a link), made unique by a numeric suffix
 // where the mapping would merge two names; escaped for XML attributes.
 struct ExportNames {
@@ -42,22 +42,25 @@ struct ExportNames {
 
 ExportNames exportNames(const Model& model) {
   std::set<std::string> taken;
-  auto unique = [&taken](std::string name) {
+  auto uniqueRaw = [&taken](std::string name) {
     for (char& c : name)
       if (c == '/') c = '_';
     std::string candidate = name;
     for (int suffix = 2; !taken.insert(candidate).second; ++suffix) candidate = name + "_" + std::to_string(suffix);
-    return escapeXml(candidate);
+    return candidate;
   };
+  auto unique = [&uniqueRaw](const std::string& name) { return escapeXml(uniqueRaw(name)); };
   ExportNames names;
   // Links first, so a link keeps its name when a joint name would collide.
   for (const Body& body : model.bodies) names.body.push_back(unique(body.name));
-  for (const Arm& arm : model.arms) names.tool.push_back(unique(arm.name + "_tool"));
+  std::vector<std::string> raw_tool;
+  for (const Arm& arm : model.arms) raw_tool.push_back(uniqueRaw(arm.name + "_tool"));
+  for (const std::string& tool : raw_tool) names.tool.push_back(escapeXml(tool));
   names.joint.assign(model.bodies.size(), "");
   for (const Arm& arm : model.arms)
     for (std::size_t j = 0; j < arm.bodies.size(); ++j)
       names.joint[arm.bodies[j]] = unique(arm.name + "_joint" + std::to_string(j + 1));
-  for (const Arm& arm : model.arms) names.tool_joint.push_back(unique(arm.name + "_tool_joint"));
+  for (const std::string& tool : raw_tool) names.tool_joint.push_back(unique(tool + "_joint"));
   names.virtual_joint = unique("floating_base");
   return names;
 }

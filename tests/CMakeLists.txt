@@ -10,7 +10,8 @@ target_include_directories(srw_test_support INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(srw_test_support INTERFACE
   SRW_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   SRW_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-  SRW_APPS_DIR="${PROJECT_BINARY_DIR}/apps")
+  SRW_APPS_DIR="${PROJECT_BINARY_DIR}/apps"
+  SRW_CHECK_URDF="$<$<BOOL:${SRW_CHECK_URDF}>:${SRW_CHECK_URDF}>")
 target_link_libraries(srw_test_support INTERFACE GTest::gtest_main)
 
 # srw_add_test_folder(<folder under tests/> <libraries...>)
@@ -40,7 +41,8 @@ function(srw_add_test_folder folder)
   endforeach()
 endfunction()
 
-srw_add_test_folder(core srw_core)
+# urdfdom: the export tests parse the URDF with the parser ROS tools use.
+srw_add_test_folder(core srw_core urdfdom::urdfdom_model)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/collision/CMakeLists.txt)
   add_subdirectory(collision)
 endif()

@@ -19,6 +19,7 @@
 
 #include "core/model_export.hpp"
 #include "core/robot_file.hpp"
+#include <algorithm>
 #include "tests/support/temporary_directory.hpp"
 
 namespace srw {
@@ -293,8 +294,14 @@ void checkUrdf(const Model& model) {
     EXPECT_EQ(static_cast<int>(urdf.children(link, "collision").size()), collisionElementsOf(body));
 
     if (body.parent < 0) continue;
-    ASSERT_TRUE(joint_by_name.count(name));
-    const int joint = joint_by_name[name];
+    // Joint k of an arm is "<arm>_joint<k>", never a link's name.
+    const Arm& arm = model.arms[body.arm];
+    const int k = static_cast<int>(std::find(arm.bodies.begin(), arm.bodies.end(), &body - model.bodies.data()) -
+                                   arm.bodies.begin());
+    const std::string joint_name = xmlName(arm.name) + "_joint" + std::to_string(k + 1);
+    ASSERT_TRUE(joint_by_name.count(joint_name)) << joint_name;
+    EXPECT_FALSE(link_by_name.count(joint_name)) << "a joint named like a link";
+    const int joint = joint_by_name[joint_name];
     const bool bounded = body.limits.position_min && body.limits.position_max;
     EXPECT_EQ(urdf[joint].get("type"), bounded ? "revolute" : "continuous");
     EXPECT_EQ(urdf[urdf.onlyChild(joint, "parent")].get("link"), xmlName(model.bodies[body.parent].name));
@@ -304,6 +311,14 @@ void checkUrdf(const Model& model) {
     EXPECT_LT((rotationFromUrdfRpy(joint_origin.vec3("rpy")) - body.R_PJ).cwiseAbs().maxCoeff(), 1e-14);
     expectRoundTrip(urdf[urdf.onlyChild(joint, "axis")].vec3("xyz"), body.axis_L, "axis");
     const std::vector<int> limit = urdf.children(joint, "limit");
+    // urdfdom refuses a <limit> without both effort and velocity.
+    for (int l : limit) {
+      EXPECT_TRUE(urdf[l].has("effort") && urdf[l].has("velocity"));
+      if (!body.limits.torque) EXPECT_EQ(urdf[l].number("effort"), kUrdfUnknownLimit);
+      if (!body.limits.rate) EXPECT_EQ(urdf[l].number("velocity"), kUrdfUnknownLimit);
+    }
+    EXPECT_EQ(limit.size(), bounded || body.limits.torque || body.limits.rate ? 1u : 0u);
+    EXPECT_EQ(urdf.children(link, "visual").size(), urdf.children(link, "collision").size());
     if (bounded) {
       ASSERT_EQ(limit.size(), 1u);
       expectRoundTrip(urdf[limit[0]].number("lower"), *body.limits.position_min, "lower");
@@ -332,9 +347,12 @@ void checkUrdf(const Model& model) {
     const int joint = tool_joints[0];
     const std::string name = urdf[urdf.onlyChild(joint, "child")].get("link");
     EXPECT_EQ(name.rfind(xmlName(arm.name) + "_tool", 0), 0u) << name;
-    EXPECT_EQ(urdf[joint].get("name"), name);
+    EXPECT_EQ(urdf[joint].get("name"), name + "_joint");
     ASSERT_TRUE(link_by_name.count(name));
-    EXPECT_TRUE(urdf.children(link_by_name[name], "inertial").empty());
+    // A zero-mass inertial (without one, DART gives the link 1 kg).
+    const int inertial = urdf.onlyChild(link_by_name[name], "inertial");
+    ASSERT_GE(inertial, 0);
+    EXPECT_EQ(urdf[urdf.onlyChild(inertial, "mass")].number("value"), 0.0);
     expectRoundTrip(urdf[urdf.onlyChild(joint, "origin")].vec3("xyz"), arm.p_LTool, "tool point");
   }
 }
