@@ -84,6 +84,7 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
   // Exact inertias on MuJoCo's side (see the file comment).
   const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(urdf_text);
   ASSERT_TRUE(urdf_model);
+  double worst_compiled_inertia = 0.0;
   for (int b = 1; b < m->nbody; ++b) {
     const urdf::LinkConstSharedPtr link = urdf_model->getLink(mj_id2name(m, mjOBJ_BODY, b));
     ASSERT_TRUE(link) << mj_id2name(m, mjOBJ_BODY, b);
@@ -102,6 +103,7 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
             .toRotationMatrix();
     const Mat3 I_theirs = R_Lp_theirs * Vec3(m->body_inertia + 3 * b).asDiagonal() * R_Lp_theirs.transpose();
     EXPECT_LT((I_theirs - I_L).norm(), 1e-5 * I_L.norm()) << link->name << ": MuJoCo compiled another inertia";
+    worst_compiled_inertia = std::max(worst_compiled_inertia, (I_theirs - I_L).norm() / I_L.norm());
     EXPECT_EQ(m->body_mass[b], inertial.mass);
     const Eigen::SelfAdjointEigenSolver<Mat3> eigen(I_L);
     Mat3 R_Lp = eigen.eigenvectors();
@@ -111,6 +113,8 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
     for (int i = 0; i < 3; ++i) m->body_inertia[3 * b + i] = eigen.eigenvalues()[i];
   }
 
+  std::printf("MuJoCo's own diagonalisation of the URDF inertias: %.1e relative (replaced by exact ones)\n",
+              worst_compiled_inertia);
   const Model model = loadRobotFile(SRW_TEST_DATA_DIR "/robots/third_party_mounted.yaml");
   ASSERT_EQ(model.nj, 5);
   Data data(model);
