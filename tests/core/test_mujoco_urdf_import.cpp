@@ -127,7 +127,7 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
   ASSERT_GE(hand_body, 0);
 
   std::mt19937 rng(1207);
-  double worst_M = 0.0, worst_Q = 0.0, worst_position = 0.0, worst_rotation = 0.0;
+  double worst_M = 0.0, worst_M_norm = 0.0, worst_Q = 0.0, worst_position = 0.0, worst_rotation = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
     SCOPED_TRACE("state " + std::to_string(trial));
     const VecX q = testing::randomConfiguration(model, rng);
@@ -143,6 +143,7 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
     for (int i = 0; i < model.nj; ++i)
       for (int j = 0; j < model.nj; ++j)
         worst_M = std::max(worst_M, std::abs(M_ours(i, j) - M_theirs(i, j)) / std::sqrt(M_theirs(i, i) * M_theirs(j, j)));
+    worst_M_norm = std::max(worst_M_norm, (M_ours - M_theirs).norm() / M_theirs.norm());
     const VecX bias_theirs = Eigen::Map<const VecX>(d->qfrc_bias, m->nv);
     const VecX bias_ours = nonlinearEffects(model, data, q, u).tail(model.nj);
     ASSERT_GT(bias_theirs.norm(), 0.0);
@@ -160,12 +161,18 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
     worst_position = std::max(worst_position, (p_MountTool - Vec3(d->xpos + 3 * tool_body)).norm());
     worst_rotation = std::max(worst_rotation, (R_MountHand - rowMajor(d->xmat + 9 * hand_body)).norm());
   }
-  EXPECT_LT(worst_M, 1e-12);
+  // Entry by entry the worst is the wrist's diagonal M_44 (5e-4 kg m^2, the
+  // hand alone): MuJoCo forms it in local frames, our massMatrix about the
+  // base centre of mass ~1.5 m away, where m |c|^2 / M_44 ~ 3e3 costs three
+  // digits to cancellation (measured 9.6e-13 here). The block as a whole
+  // agrees to round-off.
+  EXPECT_LT(worst_M_norm, 1e-12);
+  EXPECT_LT(worst_M, 2e-12);
   EXPECT_LT(worst_Q, 1e-12);
   EXPECT_LT(worst_position, 1e-12);
   EXPECT_LT(worst_rotation, 1e-12);
-  std::printf("third-party arm vs MuJoCo, 20 states: M %.1e (scaled), Q_N %.1e (relative), tool %.1e m, axes %.1e\n",
-              worst_M, worst_Q, worst_position, worst_rotation);
+  std::printf("third-party arm vs MuJoCo, 20 states: M %.1e (Frobenius), %.1e (worst scaled entry), Q_N %.1e (relative), tool %.1e m, axes %.1e\n",
+              worst_M_norm, worst_M, worst_Q, worst_position, worst_rotation);
 }
 
 // The MJCF export's joint ranges, motor control and force ranges and
