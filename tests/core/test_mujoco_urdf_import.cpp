@@ -1,6 +1,7 @@
-// The URDF importer against MuJoCo reading the same hand-written
-// third-party URDF (tests/data/robots/third_party_arm.urdf), and the MJCF
-// export's limits as MuJoCo compiles them.
+// The URDF importer against MuJoCo reading the same URDF: the hand-written
+// third-party arm (tests/data/robots/third_party_arm.urdf) and a seeded
+// battery of random arms; and the MJCF export's limits as MuJoCo compiles
+// them.
 //
 // MuJoCo 2.2.2 loads a URDF as a fixed-base model (root link welded to the
 // world) with gravity on; the test sets gravity to zero. The file keeps its
@@ -25,6 +26,8 @@
 #include <fstream>
 #include <random>
 #include <set>
+#include <sstream>
+#include <array>
 
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
@@ -70,21 +73,22 @@ Mat3 rowMajor(const mjtNum* r) {
   return R;
 }
 
-TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
-  TemporaryDirectory directory;
-  const std::string urdf_text = testing::readFile(SRW_TEST_DATA_DIR "/robots/third_party_arm.urdf");
-  const std::string urdf_file = directory.write("third_party_arm.urdf", urdf_text);
-  writeBoxStl(directory.file("forearm.stl"));
-  std::unique_ptr<MujocoRobot> mujoco = MujocoRobot::fromFile(urdf_file);
-  mjModel* m = mujoco->mutableModel();
-  mjData* d = mujoco->d();
-  for (int i = 0; i < 3; ++i) m->opt.gravity[i] = 0.0;
-  ASSERT_EQ(m->nv, 5);
+// Worst disagreements between our mounted arm and MuJoCo's fixed-base load
+// of the same URDF over `states` random states.
+struct Agreement {
+  double M_norm = 0.0;         ///< |dM|_F / |M|_F, joint block
+  double M_entry = 0.0;        ///< max |dM_ij| / sqrt(M_ii M_jj)
+  double Q_N = 0.0;            ///< |dQ_N| / |Q_N|, joint part, base at rest
+  double tool_position = 0.0;  ///< [m], tip link origin in the mount frame
+  double tool_axes = 0.0;      ///< |dR|_F of the last moving link's axes
+  double compiled_inertia = 0.0;  ///< MuJoCo's own inertia diagonalisation, relative
+};
 
-  // Exact inertias on MuJoCo's side (see the file comment).
+// Replaces MuJoCo's compiled principal inertias by exact ones (see the file
+// comment), after checking they agree to 1e-5.
+void useExactInertias(mjModel* m, const std::string& urdf_text, Agreement& agreement) {
   const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(urdf_text);
   ASSERT_TRUE(urdf_model);
-  double worst_compiled_inertia = 0.0;
   for (int b = 1; b < m->nbody; ++b) {
     const urdf::LinkConstSharedPtr link = urdf_model->getLink(mj_id2name(m, mjOBJ_BODY, b));
     ASSERT_TRUE(link) << mj_id2name(m, mjOBJ_BODY, b);
@@ -103,7 +107,7 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
             .toRotationMatrix();
     const Mat3 I_theirs = R_Lp_theirs * Vec3(m->body_inertia + 3 * b).asDiagonal() * R_Lp_theirs.transpose();
     EXPECT_LT((I_theirs - I_L).norm(), 1e-5 * I_L.norm()) << link->name << ": MuJoCo compiled another inertia";
-    worst_compiled_inertia = std::max(worst_compiled_inertia, (I_theirs - I_L).norm() / I_L.norm());
+    agreement.compiled_inertia = std::max(agreement.compiled_inertia, (I_theirs - I_L).norm() / I_L.norm());
     EXPECT_EQ(m->body_mass[b], inertial.mass);
     const Eigen::SelfAdjointEigenSolver<Mat3> eigen(I_L);
     Mat3 R_Lp = eigen.eigenvectors();
@@ -112,29 +116,33 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
     for (int i = 0; i < 4; ++i) m->body_iquat[4 * b + i] = q[i];
     for (int i = 0; i < 3; ++i) m->body_inertia[3 * b + i] = eigen.eigenvalues()[i];
   }
+}
 
-  std::printf("MuJoCo's own diagonalisation of the URDF inertias: %.1e relative (replaced by exact ones)\n",
-              worst_compiled_inertia);
-  const Model model = loadRobotFile(SRW_TEST_DATA_DIR "/robots/third_party_mounted.yaml");
-  ASSERT_EQ(model.nj, 5);
+// `model` has one arm, taken from `urdf_file` with its base_link at the
+// mount (R_BMount, p_BMount); `tip_link` is its tip, `last_link` its last
+// moving link.
+Agreement compareWithMujoco(const std::string& urdf_file, const Model& model, const Mat3& R_BMount,
+                            const Vec3& p_BMount, const std::string& tip_link, const std::string& last_link,
+                            int states, std::mt19937& rng) {
+  Agreement agreement;
+  std::unique_ptr<MujocoRobot> mujoco = MujocoRobot::fromFile(urdf_file);
+  mjModel* m = mujoco->mutableModel();
+  mjData* d = mujoco->d();
+  for (int i = 0; i < 3; ++i) m->opt.gravity[i] = 0.0;
+  EXPECT_EQ(m->nv, model.nj);
+  if (m->nv != model.nj) return agreement;
+  useExactInertias(m, testing::readFile(urdf_file), agreement);
   Data data(model);
-  // The mount frame in the base (from the robot file).
-  const Mat3 R_BMount = rotationFromRollPitchYaw(Vec3(20, -35, 40) * (3.14159265358979323846 / 180.0));
-  const Vec3 p_BMount(0.6, 0.1, 0.5);
-  const int tool_body = mj_name2id(m, mjOBJ_BODY, "tool0");
-  const int hand_body = mj_name2id(m, mjOBJ_BODY, "hand_link");
-  ASSERT_GE(tool_body, 0);
-  ASSERT_GE(hand_body, 0);
-
-  std::mt19937 rng(1207);
-  double worst_M = 0.0, worst_M_norm = 0.0, worst_Q = 0.0, worst_position = 0.0, worst_rotation = 0.0;
-  for (int trial = 0; trial < 20; ++trial) {
-    SCOPED_TRACE("state " + std::to_string(trial));
+  const int tool_body = mj_name2id(m, mjOBJ_BODY, tip_link.c_str());
+  const int last_body = mj_name2id(m, mjOBJ_BODY, last_link.c_str());
+  EXPECT_GE(tool_body, 0);
+  EXPECT_GE(last_body, 0);
+  if (tool_body < 0 || last_body < 0) return agreement;
+  for (int trial = 0; trial < states; ++trial) {
     const VecX q = testing::randomConfiguration(model, rng);
     VecX u = testing::randomSpeeds(model, rng, 0.2, 1.0);
     u.head<6>().setZero();  // base at rest: the joint part of Q_N is the fixed-base bias
-    const VecX joints = q.tail(model.nj);
-    Eigen::Map<VecX>(d->qpos, m->nq) = joints;
+    Eigen::Map<VecX>(d->qpos, m->nq) = q.tail(model.nj);
     Eigen::Map<VecX>(d->qvel, m->nv) = u.tail(model.nj);
     mj_forward(m, d);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M_theirs(m->nv, m->nv);
@@ -142,37 +150,173 @@ TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
     const MatX M_ours = massMatrix(model, data, q).bottomRightCorner(model.nj, model.nj);
     for (int i = 0; i < model.nj; ++i)
       for (int j = 0; j < model.nj; ++j)
-        worst_M = std::max(worst_M, std::abs(M_ours(i, j) - M_theirs(i, j)) / std::sqrt(M_theirs(i, i) * M_theirs(j, j)));
-    worst_M_norm = std::max(worst_M_norm, (M_ours - M_theirs).norm() / M_theirs.norm());
+        agreement.M_entry = std::max(agreement.M_entry, std::abs(M_ours(i, j) - M_theirs(i, j)) /
+                                                            std::sqrt(M_theirs(i, i) * M_theirs(j, j)));
+    agreement.M_norm = std::max(agreement.M_norm, (M_ours - M_theirs).norm() / M_theirs.norm());
     const VecX bias_theirs = Eigen::Map<const VecX>(d->qfrc_bias, m->nv);
     const VecX bias_ours = nonlinearEffects(model, data, q, u).tail(model.nj);
-    ASSERT_GT(bias_theirs.norm(), 0.0);
-    worst_Q = std::max(worst_Q, (bias_ours - bias_theirs).norm() / bias_theirs.norm());
+    agreement.Q_N = std::max(agreement.Q_N, (bias_ours - bias_theirs).norm() / bias_theirs.norm());
 
-    // Poses in the mount frame: tool point = tool0's origin; tool axes = the
-    // last moving link's (hand_link) axes.
+    // Poses in the mount frame: tool point = the tip link's origin; tool
+    // axes = the last moving link's axes.
     forwardKinematics(model, data, q);
     const Eigen::Isometry3d X_IT = toolPose(model, data, 0);
-    const Mat3 R_IB = data.R_IL[0];
-    const Mat3 R_IMount = R_IB * R_BMount;
-    const Vec3 p_IMount = data.p_IL[0] + R_IB * p_BMount;
+    const Mat3 R_IMount = data.R_IL[0] * R_BMount;
+    const Vec3 p_IMount = data.p_IL[0] + data.R_IL[0] * p_BMount;
     const Vec3 p_MountTool = R_IMount.transpose() * (X_IT.translation() - p_IMount);
-    const Mat3 R_MountHand = R_IMount.transpose() * X_IT.linear();
-    worst_position = std::max(worst_position, (p_MountTool - Vec3(d->xpos + 3 * tool_body)).norm());
-    worst_rotation = std::max(worst_rotation, (R_MountHand - rowMajor(d->xmat + 9 * hand_body)).norm());
+    const Mat3 R_MountLast = R_IMount.transpose() * X_IT.linear();
+    agreement.tool_position = std::max(agreement.tool_position, (p_MountTool - Vec3(d->xpos + 3 * tool_body)).norm());
+    agreement.tool_axes = std::max(agreement.tool_axes, (R_MountLast - rowMajor(d->xmat + 9 * last_body)).norm());
   }
+  return agreement;
+}
+
+TEST(MujocoUrdfImport, ThirdPartyArmMatchesMujocoLoadingTheSameUrdf) {
+  TemporaryDirectory directory;
+  const std::string urdf_file =
+      directory.write("third_party_arm.urdf", testing::readFile(SRW_TEST_DATA_DIR "/robots/third_party_arm.urdf"));
+  writeBoxStl(directory.file("forearm.stl"));
+  const Model model = loadRobotFile(SRW_TEST_DATA_DIR "/robots/third_party_mounted.yaml");
+  ASSERT_EQ(model.nj, 5);
+  // The mount, as third_party_mounted.yaml gives it.
+  const Mat3 R_BMount = rotationFromRollPitchYaw(Vec3(20, -35, 40) * (3.14159265358979323846 / 180.0));
+  std::mt19937 rng(1207);
+  const Agreement a = compareWithMujoco(urdf_file, model, R_BMount, Vec3(0.6, 0.1, 0.5), "tool0", "hand_link", 20, rng);
   // Entry by entry the worst is the wrist's diagonal M_44 (5e-4 kg m^2, the
   // hand alone): MuJoCo forms it in local frames, our massMatrix about the
   // base centre of mass ~1.5 m away, where m |c|^2 / M_44 ~ 3e3 costs three
   // digits to cancellation (measured 9.6e-13 here). The block as a whole
   // agrees to round-off.
-  EXPECT_LT(worst_M_norm, 1e-12);
-  EXPECT_LT(worst_M, 2e-12);
-  EXPECT_LT(worst_Q, 1e-12);
-  EXPECT_LT(worst_position, 1e-12);
-  EXPECT_LT(worst_rotation, 1e-12);
-  std::printf("third-party arm vs MuJoCo, 20 states: M %.1e (Frobenius), %.1e (worst scaled entry), Q_N %.1e (relative), tool %.1e m, axes %.1e\n",
-              worst_M_norm, worst_M, worst_Q, worst_position, worst_rotation);
+  EXPECT_LT(a.M_norm, 1e-12);
+  EXPECT_LT(a.M_entry, 2e-12);
+  EXPECT_LT(a.Q_N, 1e-12);
+  EXPECT_LT(a.tool_position, 1e-12);
+  EXPECT_LT(a.tool_axes, 1e-12);
+  std::printf("third-party arm vs MuJoCo, 20 states: M %.1e (Frobenius), %.1e (worst scaled entry), Q_N %.1e "
+              "(relative), tool %.1e m, axes %.1e; MuJoCo's own inertia diagonalisation %.1e (replaced)\n",
+              a.M_norm, a.M_entry, a.Q_N, a.tool_position, a.tool_axes, a.compiled_inertia);
+}
+
+// ---------------------------------------------------------------------------
+// A seeded battery of random URDF arms nobody tuned the importer to: 2-7
+// revolute/continuous joints with random origins (rpy anywhere, some with
+// pitch exactly +-pi/2), random axes, 0-2 fixed links (massive or massless)
+// between joints, fixed side links, random inertias in random inertial
+// frames, and a fixed tool chain at the end.
+
+std::string number(double value) {
+  std::ostringstream s;
+  s.precision(17);
+  s << value;
+  return s.str();
+}
+
+struct RandomArm {
+  std::string urdf;
+  std::string last_link, tip_link;
+};
+
+RandomArm randomUrdfArm(std::mt19937& rng, int index) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), positive(0.2, 1.0);
+  std::uniform_int_distribution<int> joints_count(2, 7), fixed_count(0, 2), coin(0, 1), die(0, 5);
+  const double half_pi = 1.5707963267948966;
+  auto rpy = [&] {
+    Vec3 v(3.1 * unit(rng), 1.5 * unit(rng), 3.1 * unit(rng));
+    if (die(rng) == 0) v[1] = coin(rng) ? half_pi : -half_pi;
+    return number(v[0]) + " " + number(v[1]) + " " + number(v[2]);
+  };
+  auto xyz = [&](double scale) {
+    return number(scale * unit(rng)) + " " + number(scale * unit(rng)) + " " + number(scale * unit(rng));
+  };
+  auto inertial = [&](double mass) {
+    // Principal moments obeying the triangle inequality, in a random frame.
+    const double a = 0.01 * positive(rng), b = 0.01 * positive(rng);
+    const double c = std::abs(a - b) + (a + b - std::abs(a - b)) * (0.05 + 0.9 * positive(rng));
+    Eigen::Quaterniond quat(unit(rng), unit(rng), unit(rng), unit(rng));
+    quat.normalize();
+    const Mat3 I = quat.toRotationMatrix() * Vec3(a, b, c).asDiagonal() * quat.toRotationMatrix().transpose();
+    return "    <inertial>\n      <origin xyz=\"" + xyz(0.1) + "\" rpy=\"" + rpy() + "\"/>\n      <mass value=\"" +
+           number(mass) + "\"/>\n      <inertia ixx=\"" + number(I(0, 0)) + "\" ixy=\"" + number(I(0, 1)) +
+           "\" ixz=\"" + number(I(0, 2)) + "\" iyy=\"" + number(I(1, 1)) + "\" iyz=\"" + number(I(1, 2)) +
+           "\" izz=\"" + number(I(2, 2)) + "\"/>\n    </inertial>\n";
+  };
+  std::string text = "<?xml version=\"1.0\"?>\n<robot name=\"random_" + std::to_string(index) +
+                     "\">\n  <mujoco><compiler fusestatic=\"false\"/></mujoco>\n  <link name=\"base_link\">\n" +
+                     inertial(2.0) + "  </link>\n";
+  std::string parent = "base_link";
+  int links = 0;
+  auto fixedLink = [&](bool massive) {
+    const std::string name = "fixed" + std::to_string(++links);
+    text += "  <joint name=\"" + name + "_joint\" type=\"fixed\">\n    <parent link=\"" + parent +
+            "\"/>\n    <child link=\"" + name + "\"/>\n    <origin xyz=\"" + xyz(0.2) + "\" rpy=\"" + rpy() +
+            "\"/>\n  </joint>\n  <link name=\"" + name + "\">\n" + (massive ? inertial(0.3 + positive(rng)) : "") +
+            "  </link>\n";
+    return name;
+  };
+  const int n = joints_count(rng);
+  RandomArm arm;
+  for (int j = 0; j < n; ++j) {
+    for (int f = fixed_count(rng); f > 0; --f) parent = fixedLink(coin(rng));
+    const std::string name = "link" + std::to_string(j + 1);
+    const bool revolute = coin(rng);
+    Vec3 axis(unit(rng), unit(rng), unit(rng));
+    if (coin(rng)) axis = Vec3::Unit(die(rng) % 3) * (coin(rng) ? 1.0 : -1.0);
+    text += "  <joint name=\"joint" + std::to_string(j + 1) + "\" type=\"" + (revolute ? "revolute" : "continuous") +
+            "\">\n    <parent link=\"" + parent + "\"/>\n    <child link=\"" + name + "\"/>\n    <origin xyz=\"" +
+            xyz(0.4) + "\" rpy=\"" + rpy() + "\"/>\n    <axis xyz=\"" + number(axis[0]) + " " + number(axis[1]) +
+            " " + number(axis[2]) + "\"/>\n" +
+            (revolute ? "    <limit lower=\"-2\" upper=\"2.5\" effort=\"30\" velocity=\"2\"/>\n" : "") +
+            "  </joint>\n  <link name=\"" + name + "\">\n" + inertial(0.5 + 3.0 * positive(rng)) + "  </link>\n";
+    parent = name;
+    if (die(rng) == 0) {  // a fixed side link (e.g. a sensor), then back on the chain
+      const std::string chain = parent;
+      fixedLink(true);
+      parent = chain;
+    }
+  }
+  arm.last_link = parent;
+  for (int f = 1 + fixed_count(rng); f > 0; --f) parent = fixedLink(coin(rng));
+  arm.tip_link = parent;
+  text += "</robot>\n";
+  arm.urdf = text;
+  return arm;
+}
+
+TEST(MujocoUrdfImport, RandomUrdfArmsMatchMujoco) {
+  std::mt19937 rng(1213);
+  TemporaryDirectory directory;
+  const int arms = 40;
+  int agreeing = 0;
+  Agreement worst;
+  for (int k = 0; k < arms; ++k) {
+    SCOPED_TRACE("random arm " + std::to_string(k));
+    const RandomArm arm = randomUrdfArm(rng, k);
+    const std::string urdf_file = directory.write("random_" + std::to_string(k) + ".urdf", arm.urdf);
+    const std::string robot = R"(format: srw-robot/1
+name: random
+base: {mass: 300.0, com: [0, 0, 0], inertia: {about: com, diagonal: [50, 60, 70]}}
+arms:
+  - name: arm
+    mount: {position: [0.3, -0.2, 0.4], rpy_deg: [15, 25, -50]}
+    urdf: {file: )" + urdf_file + ", base_link: base_link, tip_link: " + arm.tip_link + "}\n";
+    const Model model = loadRobotFile(directory.write("random_" + std::to_string(k) + ".yaml", robot));
+    const Mat3 R_BMount = rotationFromRollPitchYaw(Vec3(15, 25, -50) * (3.14159265358979323846 / 180.0));
+    const Agreement a =
+        compareWithMujoco(urdf_file, model, R_BMount, Vec3(0.3, -0.2, 0.4), arm.tip_link, arm.last_link, 5, rng);
+    const bool ok = a.M_norm < 1e-12 && a.M_entry < 1e-11 && a.Q_N < 1e-12 && a.tool_position < 1e-12 &&
+                    a.tool_axes < 1e-12;
+    EXPECT_TRUE(ok) << "M " << a.M_norm << " / " << a.M_entry << ", Q_N " << a.Q_N << ", tool " << a.tool_position
+                    << " m, axes " << a.tool_axes << "\n" << arm.urdf;
+    agreeing += ok;
+    worst.M_norm = std::max(worst.M_norm, a.M_norm);
+    worst.M_entry = std::max(worst.M_entry, a.M_entry);
+    worst.Q_N = std::max(worst.Q_N, a.Q_N);
+    worst.tool_position = std::max(worst.tool_position, a.tool_position);
+    worst.tool_axes = std::max(worst.tool_axes, a.tool_axes);
+  }
+  std::printf("random URDF arms vs MuJoCo: %d / %d agree; worst M %.1e (Frobenius), %.1e (scaled entry), Q_N %.1e, "
+              "tool %.1e m, axes %.1e\n",
+              agreeing, arms, worst.M_norm, worst.M_entry, worst.Q_N, worst.tool_position, worst.tool_axes);
 }
 
 // The MJCF export's joint ranges, motor control and force ranges and
