@@ -194,7 +194,7 @@ class UrdfFile {
     const std::string where = "link '" + body.name + "'";
     const double mass = merged.mass.mass();
     if (!(mass > 0.0))
-      throw error(where, "has no mass (with the links fixed to it); a moving link needs a positive mass");
+      throw error(where, "has no mass (with the links fixed to it); every body of the model needs a positive mass");
     body.mass = mass;
     body.p_LCm = merged.mass.com();
     body.I_Cm_L = centralInertia(mass, body.p_LCm, merged.mass.inertia(), false, file,
@@ -411,7 +411,16 @@ UrdfChain readUrdfChain(const std::string& urdf_file, const std::string& base_li
 
 UrdfRobot importUrdfRobot(const std::string& urdf_file) {
   UrdfFile urdf(urdf_file);
-  const urdf::LinkConstSharedPtr root = urdf.model->getRoot();
+  urdf::LinkConstSharedPtr root = urdf.model->getRoot();
+  // A massless "world" root with one floating joint to the robot is how some
+  // files mark a free-flyer: the base is that joint's child, free anyway.
+  if (root->child_joints.size() == 1 && root->child_joints[0]->type == urdf::Joint::FLOATING &&
+      (!root->inertial || root->inertial->mass == 0.0)) {
+    urdf.warnings.push_back(urdf_file + ": link '" + root->name + "' and floating joint '" +
+                            root->child_joints[0]->name + "' dropped: the base '" +
+                            root->child_joints[0]->child_link_name + "' is free-flying anyway");
+    root = urdf.model->getLink(root->child_joints[0]->child_link_name);
+  }
   UrdfRobot result;
   Model& model = result.model;
   model.name = urdf.model->getName();

@@ -28,6 +28,9 @@
 /// properties (negative mass, a moving body without mass, inertia not
 /// positive definite or violating the triangle inequality), non-positive
 /// shape sizes, revolute joints with lower >= upper, zero axes.
+///
+/// Not thread-safe: urdfdom reports through console_bridge's process-wide
+/// output handler, which the importer replaces while it parses.
 #include <string>
 #include <vector>
 
@@ -59,7 +62,8 @@ UrdfChain readUrdfChain(const std::string& urdf_file, const std::string& base_li
 /// from the base through fixed joints starts an arm (in document order),
 /// which must be a serial chain. Its tool point is the one leaf link fixed
 /// to the arm's last moving link (e.g. the exporter's `<arm>_tool`), or that
-/// link's origin. Arm names: the common prefix ending in '_' or '/' of the
+/// link's origin. A massless root with a single floating joint (a "world"
+/// link) is dropped and the joint's child is the base. Arm names: the common prefix ending in '_' or '/' of the
 /// arm's link names ("arm1_link1", "arm1_link2" -> arm "arm1", links
 /// "link1", "link2"), else "arm<k>" with the URDF link names.
 struct UrdfRobot {

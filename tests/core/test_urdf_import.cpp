@@ -279,6 +279,27 @@ TEST(UrdfImport, ExportedUrdfOfEveryRobotImportsToTheSameDynamics) {
   }
 }
 
+// A "world" root with a floating joint to the base (how some files mark a
+// free-flyer) is dropped; a mimic joint imports as independent, with a note.
+TEST(UrdfImport, WorldFloatingRootAndMimicJoint) {
+  TemporaryDirectory directory;
+  const Model model = loadRobotFile(SRW_TEST_DATA_DIR "/robots/one_arm.yaml");
+  std::string text = exportUrdf(model);
+  const std::size_t robot_end = text.find('>', text.find("<robot ")) + 1;
+  text.insert(robot_end, "\n  <link name=\"world\"/>\n  <joint name=\"world_to_base\" type=\"floating\">\n"
+                         "    <parent link=\"world\"/>\n    <child link=\"servicer\"/>\n  </joint>");
+  const std::size_t joint2 = text.find("<joint name=\"manipulator_joint2\"");
+  ASSERT_NE(joint2, std::string::npos);
+  text.insert(text.find("</joint>", joint2), "  <mimic joint=\"manipulator_joint1\" multiplier=\"2\"/>\n  ");
+  const UrdfRobot imported = importUrdfRobot(directory.write("world.urdf", text));
+  EXPECT_EQ(imported.model.bodies[0].name, "servicer");
+  expectSameDynamics(model, imported.model, 1231);
+  std::string all;
+  for (const std::string& warning : imported.warnings) all += warning + "\n";
+  EXPECT_NE(all.find("floating joint 'world_to_base' dropped"), std::string::npos) << all;
+  EXPECT_NE(all.find("mimics 'manipulator_joint1'"), std::string::npos) << all;
+}
+
 // ---------------------------------------------------------------------------
 // The hand-written third-party arm
 
