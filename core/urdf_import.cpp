@@ -121,6 +121,8 @@ class UrdfFile {
         const std::string tag = e->Value();
         if (tag == "joint" && e->Attribute("name"))
           joint_order.emplace(e->Attribute("name"), static_cast<int>(joint_order.size()));
+        else if (tag == "link" && e->Attribute("name"))
+          readCapsules(*e);
         else if (tag != "link" && tag != "material")
           ++ignored[tag];
       }
@@ -331,6 +333,17 @@ class UrdfFile {
       }
       shapes.push_back(c);
     }
+    const auto found = capsules.find(link.name);
+    if (found == capsules.end()) return;
+    for (const Capsule& capsule : found->second) {
+      const Transform T = T_BodyLink * capsule.T_LinkCapsule;
+      CollisionShape shape;
+      shape.type = CollisionShape::Type::Capsule;
+      shape.radius = capsule.radius;
+      shape.from = T.p - 0.5 * capsule.length * T.R.col(2);
+      shape.to = T.p + 0.5 * capsule.length * T.R.col(2);
+      shapes.push_back(shape);
+    }
   }
 
   double positive(double value, const std::string& where, const std::string& what) const {
@@ -338,6 +351,47 @@ class UrdfFile {
     return value;
   }
 
+  // urdfdom 3 silently drops a <capsule> collision (a newer URDF extension:
+  // radius, length of the cylindrical part along the collision frame's z);
+  // read here from the XML and added to the link's shapes.
+  void readCapsules(const TiXmlElement& link) {
+    const std::string name = link.Attribute("name");
+    for (const TiXmlElement* c = link.FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
+      const TiXmlElement* geometry = c->FirstChildElement("geometry");
+      const TiXmlElement* capsule = geometry ? geometry->FirstChildElement("capsule") : nullptr;
+      if (!capsule) continue;
+      const std::string where = "link '" + name + "' <collision>";
+      Transform T;
+      if (const TiXmlElement* origin = c->FirstChildElement("origin")) {
+        T.p = vector(origin->Attribute("xyz"), where + " <origin xyz>");
+        const Vec3 rpy = vector(origin->Attribute("rpy"), where + " <origin rpy>");
+        T.R = (Eigen::AngleAxisd(rpy[2], Vec3::UnitZ()) * Eigen::AngleAxisd(rpy[1], Vec3::UnitY()) *
+               Eigen::AngleAxisd(rpy[0], Vec3::UnitX()))
+                  .toRotationMatrix();
+      }
+      double radius = 0.0, length = 0.0;
+      if (capsule->QueryDoubleAttribute("radius", &radius) != TIXML_SUCCESS ||
+          capsule->QueryDoubleAttribute("length", &length) != TIXML_SUCCESS)
+        throw error(where, "<capsule> needs numeric radius and length");
+      positive(radius, where, "capsule radius");
+      if (!(length >= 0.0) || !std::isfinite(length)) throw error(where, "capsule length must be >= 0, got " + number(length));
+      capsules[name].push_back({T, radius, length});
+    }
+  }
+
+  Vec3 vector(const char* text, const std::string& where) const {
+    if (!text) return Vec3::Zero();
+    std::istringstream in(text);
+    Vec3 v;
+    if (!(in >> v[0] >> v[1] >> v[2])) throw error(where, std::string("expected three numbers, got '") + text + "'");
+    return v;
+  }
+
+  struct Capsule {
+    Transform T_LinkCapsule;
+    double radius, length;
+  };
+  std::map<std::string, std::vector<Capsule>> capsules;
   std::map<std::string, int> joint_order;
   std::vector<std::string> meshes;
 };

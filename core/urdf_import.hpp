@@ -9,7 +9,8 @@
 /// rotated from the URDF inertial frame to the link frame and taken about
 /// the centre of mass), box, cylinder and sphere collisions (a cylinder with
 /// a sphere of its radius on each end face centre, the way the exporter
-/// writes a capsule, becomes a capsule again). Each moving body's frame is
+/// writes a capsule, becomes a capsule again), and `<capsule radius length>`
+/// collisions (which urdfdom 3 would silently drop; read from the XML). Each moving body's frame is
 /// the URDF frame of its joint's child link, so link poses match the URDF's.
 ///
 /// Fixed joints are merged: a link fixed to a moving link adds its mass

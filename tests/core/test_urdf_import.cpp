@@ -344,6 +344,26 @@ TEST(UrdfImport, ToolPointIsTheTipLinkOrigin) {
   EXPECT_LT((chain.p_LastTip - expected).norm(), 1e-15);
 }
 
+// A <capsule> collision (a URDF extension urdfdom 3 drops silently) is read
+// from the XML: its cylindrical part along the collision frame's z.
+TEST(UrdfImport, CapsuleCollisionIsKept) {
+  TemporaryDirectory directory;
+  std::string text = testing::readFile(SRW_TEST_DATA_DIR "/robots/third_party_arm.urdf");
+  const std::string sphere = "<origin xyz=\"0.32 0 0\" rpy=\"0 0 0\"/>\n      <geometry><sphere radius=\"0.045\"/>";
+  ASSERT_NE(text.find(sphere), std::string::npos);
+  text.replace(text.find(sphere), sphere.size(),
+               "<origin xyz=\"0.32 0 0\" rpy=\"0 1.5707963267948966 0\"/>\n      <geometry><capsule radius=\"0.045\" "
+               "length=\"0.1\"/>");
+  const UrdfChain chain = readUrdfChain(directory.write("capsule.urdf", text), "base_link", "tool0");
+  ASSERT_EQ(chain.links[2].collision.size(), 1u);
+  const CollisionShape& capsule = chain.links[2].collision[0];
+  EXPECT_EQ(capsule.type, CollisionShape::Type::Capsule);
+  EXPECT_EQ(capsule.radius, 0.045);
+  // z of the rotated frame is the link's x: the segment runs 0.27 -> 0.37.
+  EXPECT_LT((capsule.from - Vec3(0.27, 0, 0)).norm(), 1e-15);
+  EXPECT_LT((capsule.to - Vec3(0.37, 0, 0)).norm(), 1e-15);
+}
+
 // ---------------------------------------------------------------------------
 // Bad URDFs
 
