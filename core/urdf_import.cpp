@@ -358,8 +358,16 @@ class UrdfFile {
     const std::string name = link.Attribute("name");
     for (const TiXmlElement* c = link.FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
       const TiXmlElement* geometry = c->FirstChildElement("geometry");
-      const TiXmlElement* capsule = geometry ? geometry->FirstChildElement("capsule") : nullptr;
-      if (!capsule) continue;
+      const TiXmlElement* shape = geometry ? geometry->FirstChildElement() : nullptr;
+      if (!shape) continue;
+      const std::string kind = shape->Value();
+      if (kind == "box" || kind == "cylinder" || kind == "sphere" || kind == "mesh") continue;
+      if (kind != "capsule") {
+        warnings.push_back(file + ": link '" + name + "': <collision> with unknown geometry <" + kind +
+                           "> dropped (urdfdom skips it)");
+        continue;
+      }
+      const TiXmlElement* capsule = shape;
       const std::string where = "link '" + name + "' <collision>";
       Transform T;
       if (const TiXmlElement* origin = c->FirstChildElement("origin")) {

@@ -344,6 +344,14 @@ TEST(UrdfImport, ToolPointIsTheTipLinkOrigin) {
   EXPECT_LT((chain.p_LastTip - expected).norm(), 1e-15);
 }
 
+// `text` with the first `from` replaced by `to` (which must be there).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
 // A <capsule> collision (a URDF extension urdfdom 3 drops silently) is read
 // from the XML: its cylindrical part along the collision frame's z.
 TEST(UrdfImport, CapsuleCollisionIsKept) {
@@ -362,19 +370,20 @@ TEST(UrdfImport, CapsuleCollisionIsKept) {
   // z of the rotated frame is the link's x: the segment runs 0.27 -> 0.37.
   EXPECT_LT((capsule.from - Vec3(0.27, 0, 0)).norm(), 1e-15);
   EXPECT_LT((capsule.to - Vec3(0.37, 0, 0)).norm(), 1e-15);
+
+  // A geometry nobody knows (here a typo) is dropped by urdfdom; we say so.
+  const std::string typo = replaced(text, "<capsule radius", "<capsul radius");
+  const UrdfChain dropped = readUrdfChain(directory.write("typo.urdf", typo), "base_link", "tool0");
+  EXPECT_TRUE(dropped.links[2].collision.empty());
+  std::string all;
+  for (const std::string& warning : dropped.warnings) all += warning + "\n";
+  EXPECT_NE(all.find("unknown geometry <capsul>"), std::string::npos) << all;
 }
 
 // ---------------------------------------------------------------------------
 // Bad URDFs
 
 std::string thirdPartyText() { return testing::readFile(SRW_TEST_DATA_DIR "/robots/third_party_arm.urdf"); }
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
 
 struct BadUrdf {
   const char* label;
