@@ -319,6 +319,42 @@ arms:
               agreeing, arms, worst.M_norm, worst.M_entry, worst.Q_N, worst.tool_position, worst.tool_axes);
 }
 
+// The exported URDF read by a second, independent URDF parser: MuJoCo loads
+// it with the base welded to the world, so its M and bias are our joint
+// block of M and joint part of Q_N at zero base velocity.
+TEST(MujocoUrdfExport, MujocoReadsTheExportedUrdfToTheSameJointDynamics) {
+  TemporaryDirectory directory;
+  std::mt19937 rng(1237);
+  for (const char* path : {SRW_DATA_DIR "/robots/he2013.yaml", SRW_TEST_DATA_DIR "/robots/two_arm.yaml",
+                           SRW_TEST_DATA_DIR "/robots/third_party_mounted.yaml"}) {
+    const Model model = loadRobotFile(path);
+    SCOPED_TRACE(model.name);
+    std::unique_ptr<MujocoRobot> mujoco =
+        MujocoRobot::fromFile(directory.write(model.name + ".urdf", exportUrdf(model)));
+    mjModel* m = mujoco->mutableModel();
+    mjData* d = mujoco->d();
+    for (int i = 0; i < 3; ++i) m->opt.gravity[i] = 0.0;
+    ASSERT_EQ(m->nv, model.nj);
+    Agreement unused;
+    useExactInertias(m, testing::readFile(directory.file(model.name + ".urdf")), unused);
+    Data data(model);
+    for (int trial = 0; trial < 5; ++trial) {
+      const VecX q = testing::randomConfiguration(model, rng);
+      VecX u = testing::randomSpeeds(model, rng);
+      u.head<6>().setZero();
+      Eigen::Map<VecX>(d->qpos, m->nq) = q.tail(model.nj);
+      Eigen::Map<VecX>(d->qvel, m->nv) = u.tail(model.nj);
+      mj_forward(m, d);
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M_theirs(m->nv, m->nv);
+      mj_fullM(m, M_theirs.data(), d->qM);
+      const MatX M_ours = massMatrix(model, data, q).bottomRightCorner(model.nj, model.nj);
+      EXPECT_LT((M_ours - M_theirs).norm(), 1e-12 * M_theirs.norm());
+      const VecX bias_theirs = Eigen::Map<const VecX>(d->qfrc_bias, m->nv);
+      EXPECT_LT((nonlinearEffects(model, data, q, u).tail(model.nj) - bias_theirs).norm(), 1e-12 * bias_theirs.norm());
+    }
+  }
+}
+
 // The MJCF export's joint ranges, motor control and force ranges and
 // contact excludes, as MuJoCo compiles them.
 TEST(MujocoMjcfExport, RangesForceRangesAndExcludesLoad) {
