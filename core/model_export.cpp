@@ -29,9 +29,10 @@ std::string escapeXml(const std::string& text) {
 // body "arm1/link1" -> link "arm1_link1" ('/' becomes '_': ROS tools and
 // SDFormat read '/' as a namespace separator), its joint "arm1_joint1"
 // (k-th joint of the arm, 1-based), tool point "arm1_tool" with joint
-// "arm1_tool_joint" (the tool link's name + "_joint"). Links and joints share one name space (SDFormat
-// refuses a joint named like a link), made unique by a numeric suffix
-// where the mapping would merge two names; escaped for XML attributes.
+// "arm1_tool_joint" (the tool link's name + "_joint"). Links and joints
+// share one name space (SDFormat refuses a joint named like a link), made
+// unique by a numeric suffix where the mapping would merge two names;
+// escaped for XML attributes.
 struct ExportNames {
   std::vector<std::string> body;        ///< per body: its link (MJCF body)
   std::vector<std::string> joint;       ///< per body: its joint (empty for the base)

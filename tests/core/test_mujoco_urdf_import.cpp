@@ -118,6 +118,17 @@ void useExactInertias(mjModel* m, const std::string& urdf_text, Agreement& agree
   }
 }
 
+// Sets MuJoCo's fixed-base state (joint angles, rates), runs mj_forward and
+// returns its mass matrix (d->qfrc_bias then holds the bias).
+MatX fixedBaseMassMatrix(const mjModel* m, mjData* d, const VecX& joints, const VecX& rates) {
+  Eigen::Map<VecX>(d->qpos, m->nq) = joints;
+  Eigen::Map<VecX>(d->qvel, m->nv) = rates;
+  mj_forward(m, d);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M(m->nv, m->nv);
+  mj_fullM(m, M.data(), d->qM);
+  return M;
+}
+
 // `model` has one arm, taken from `urdf_file` with its base_link at the
 // mount (R_BMount, p_BMount); `tip_link` is its tip, `last_link` its last
 // moving link.
@@ -142,11 +153,7 @@ Agreement compareWithMujoco(const std::string& urdf_file, const Model& model, co
     const VecX q = testing::randomConfiguration(model, rng);
     VecX u = testing::randomSpeeds(model, rng, 0.2, 1.0);
     u.head<6>().setZero();  // base at rest: the joint part of Q_N is the fixed-base bias
-    Eigen::Map<VecX>(d->qpos, m->nq) = q.tail(model.nj);
-    Eigen::Map<VecX>(d->qvel, m->nv) = u.tail(model.nj);
-    mj_forward(m, d);
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M_theirs(m->nv, m->nv);
-    mj_fullM(m, M_theirs.data(), d->qM);
+    const MatX M_theirs = fixedBaseMassMatrix(m, d, q.tail(model.nj), u.tail(model.nj));
     const MatX M_ours = massMatrix(model, data, q).bottomRightCorner(model.nj, model.nj);
     for (int i = 0; i < model.nj; ++i)
       for (int j = 0; j < model.nj; ++j)
@@ -342,11 +349,7 @@ TEST(MujocoUrdfExport, MujocoReadsTheExportedUrdfToTheSameJointDynamics) {
       const VecX q = testing::randomConfiguration(model, rng);
       VecX u = testing::randomSpeeds(model, rng);
       u.head<6>().setZero();
-      Eigen::Map<VecX>(d->qpos, m->nq) = q.tail(model.nj);
-      Eigen::Map<VecX>(d->qvel, m->nv) = u.tail(model.nj);
-      mj_forward(m, d);
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M_theirs(m->nv, m->nv);
-      mj_fullM(m, M_theirs.data(), d->qM);
+      const MatX M_theirs = fixedBaseMassMatrix(m, d, q.tail(model.nj), u.tail(model.nj));
       const MatX M_ours = massMatrix(model, data, q).bottomRightCorner(model.nj, model.nj);
       EXPECT_LT((M_ours - M_theirs).norm(), 1e-12 * M_theirs.norm());
       const VecX bias_theirs = Eigen::Map<const VecX>(d->qfrc_bias, m->nv);
