@@ -47,6 +47,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/control/tuning/CMakeLists.txt)
   add_subdirectory(control/tuning)  # srw_tuning: gain tuning (NLopt) on the executor
 endif()
 add_subdirectory(planning)
+add_subdirectory(view)      # srw_view: the HTML 3D view (core + collision only)
 add_subdirectory(apps)
 
 if(SRW_BUILD_TESTS)

@@ -21,3 +21,6 @@ endif()
 if(TARGET srw_planning AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/srplan.cpp)
   srw_add_app(srplan srw_planning)
 endif()
+if(TARGET srw_view AND TARGET srw_planning AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/srview.cpp)
+  srw_add_app(srview srw_view srw_planning)  # planning: a capture target's handles
+endif()
