@@ -11,6 +11,8 @@
 //                     (x right, y down from the top-left) into the status
 //   bench=N           render N timeline steps and report frames per second
 //   play=1, speed=S   start playing, at S times real time
+//   ui=0              hide the text panel and the control bar (screenshots
+//                     whose pixels are all the scene's)
 // The page writes its state as JSON into pre#srview-status (hidden):
 // ready, errors, warnings, time, frame, canvas, camera, probe, fps.
 (function () {
@@ -31,6 +33,11 @@
   }
   function writeStatus() {
     document.getElementById('srview-status').textContent = JSON.stringify(status);
+  }
+
+  if (params.ui === '0') {
+    document.getElementById('srview-panel').style.display = 'none';
+    document.getElementById('srview-bar').style.display = 'none';
   }
 
   // Renderer and camera.
