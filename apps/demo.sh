@@ -28,8 +28,8 @@ echo "== the same manoeuvre with the gains and command shaping srtune found (dat
 echo
 echo "== capture planning: the reference target, free base (OMPL + Ipopt), then executed on the full plant"
 "$bin/srplan" data/targets/capture_reference.yaml --robot data/robots/he2013.yaml \
-  --start data/states/paper_initial.yaml --output "$out/capture"
-"$bin/srexec" "$out/capture/execute.yaml" --output "$out/capture_run"
+  --start data/states/paper_initial.yaml --output "$out/capture" --view
+"$bin/srexec" "$out/capture/execute.yaml" --output "$out/capture_run" --view-target data/targets/capture_reference.yaml
 echo "-- the executed motion (base moving as simulated), checked continuously at the plan's 0.02 m margin"
 "$bin/srclear" data/robots/he2013.yaml --trajectory "$out/capture_run/history.csv" \
   --target data/targets/capture_reference.yaml --margin 0.02
@@ -49,3 +49,5 @@ echo "                                   lyapunov.png, error_log.png"
 echo "  paper_tuned/                     the same with the tuned gains and command shaping (settles in 4.35 s)"
 echo "  capture/                         the capture plan: trajectory.csv, report.json, plots, execute.yaml"
 echo "  capture_run/                     the plan executed by srexec on the full nonlinear plant"
+echo "  capture/view.html                the plan in 3D, capture_run/view.html the executed capture: open them"
+echo "                                   in a browser (self-contained, offline; play, slider, orbit/pan/zoom)"

@@ -10,10 +10,12 @@
 #include <unistd.h>
 
 #include "apps/support/app_main.hpp"
+#include "apps/support/capture_view.hpp"
 #include "apps/support/gnuplot.hpp"
 #include "control/execution_report.hpp"
 #include "control/scenario.hpp"
 #include "control/simulation.hpp"
+#include "core/kinematics.hpp"
 #include "core/output_file.hpp"
 
 namespace {
@@ -51,7 +53,8 @@ std::string readText(const std::string& path) {
   return text.str();
 }
 
-int execute(const std::string& scenario_file, const std::string& output_dir, bool quiet) {
+int execute(const std::string& scenario_file, const std::string& output_dir, bool quiet, bool view,
+            const std::string& view_target) {
   const LoadedScenario loaded = loadScenarioFile(scenario_file);
   const Model& model = loaded.model;
   const Scenario& scenario = loaded.scenario;
@@ -66,6 +69,12 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
   writeFileAtomically(out.file("history.csv"), historyCsv(model, result));
   writeFileAtomically(out.file("summary.json"), summaryJson(model, scenario, result));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
+  if (view)
+    writeFileAtomically(out.file("view.html"),
+                        viewPage(model, apps::captureViewScene(model, loadTrajectoryCsv(model, out.file("history.csv"),
+                                                                                        neutralConfiguration(model)),
+                                                               view_target, 0.02, "srexec: " + scenario.name))
+                            .html);
   std::string error = "nothing to plot (fewer than two recorded instants)";
   const bool plotted = result.history.size() >= 2 &&
                        apps::runGnuplot(plotScript(model, scenario, out.path(), "history.csv"), error);
@@ -113,11 +122,13 @@ int main(int argc, char** argv) {
       "Writes DIR/history.csv, DIR/summary.json, DIR/scenario.yaml and PNG plots.\n"
       "Exit codes: 0 run completed, 1 run ended early (attitude singularity, divergence, integrator\n"
       "failure; outputs still written), 2 bad input, 3 internal error."};
-  std::string scenario_file, output_dir;
-  bool quiet = false;
+  std::string scenario_file, output_dir, view_target;
+  bool quiet = false, view = false;
   app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1)")->required();
   app.add_option("--output,-o", output_dir, "output directory (replaced when the run is complete)")->required();
   app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
+  app.add_flag("--view", view, "also write DIR/view.html: the run in 3D (srview's page)");
+  app.add_option("--view-target", view_target, "target file drawn in the view (srw-target/1; implies --view)");
   if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;
-  return srw::apps::runApp("srexec", [&] { return execute(scenario_file, output_dir, quiet); });
+  return srw::apps::runApp("srexec", [&] { return execute(scenario_file, output_dir, quiet, view || !view_target.empty(), view_target); });
 }

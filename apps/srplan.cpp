@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "apps/support/app_main.hpp"
+#include "apps/support/capture_view.hpp"
 #include "apps/support/gnuplot.hpp"
 #include "core/joint_trajectory.hpp"
 #include "core/output_file.hpp"
@@ -202,7 +203,7 @@ int main(int argc, char** argv) {
   std::string target_file, robot_file, start_file, output_dir, base_mode = "free", planner = "rrtconnect";
   double margin = 0.02, time_budget = 20.0, duration = 0.0;
   unsigned int seed = 1;
-  bool quiet = false;
+  bool quiet = false, view = false;
   app.add_option("target", target_file, "target file (YAML, srw-target/1 with mass and handles)")->required();
   app.add_option("--robot", robot_file, "robot file (YAML, srw-robot/1); default: the scenario's");
   app.add_option("--start", start_file, "start state (srw-state/1) or scenario (srw-scenario/1: its initial_state)")
@@ -217,6 +218,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "trajectory duration before torque scaling [s] (default: from the path)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
+  app.add_flag("--view", view, "also write DIR/view.html: the plan in 3D (srview's page)");
   if (const auto exit_code = apps::parseCommandLine(app, argc, argv)) return *exit_code;
 
   return apps::runApp("srplan", [&] {
@@ -278,6 +280,12 @@ int main(int argc, char** argv) {
       writeFileAtomically(out.file("execute.yaml"), executionScenario(model, start.robot_file, plan, start.state));
       writeFileAtomically(out.file("history.csv"), historyCsv(model, plan));
       files.insert(files.end(), {"trajectory.csv", "execute.yaml", "history.csv"});
+      if (view) {
+        const ViewScene scene = apps::captureViewScene(model, loadTrajectoryCsv(model, out.file("trajectory.csv"), start.state.q),
+                                                       target_file, margin, "srplan: " + target_file);
+        writeFileAtomically(out.file("view.html"), viewPage(model, scene).html);
+        files.push_back("view.html");
+      }
       const double straight_drift = plan.straight_figures.final_drift;
       report["trajectory"] = {{"file", "trajectory.csv"},
                               {"base_mode", baseModeName(plan.base_mode)},

@@ -4,13 +4,11 @@
 #include <cstdio>
 
 #include "apps/support/app_main.hpp"
-#include "apps/support/view_grasps.hpp"
-#include "collision/target_file.hpp"
+#include "apps/support/capture_view.hpp"
 #include "core/kinematics.hpp"
 #include "core/output_file.hpp"
 #include "core/robot_file.hpp"
 #include "core/state_file.hpp"
-#include "core/yaml_field.hpp"
 #include "view/scene_view.hpp"
 
 namespace {
@@ -52,21 +50,17 @@ int main(int argc, char** argv) {
   return apps::runApp("srview", [&] {
     if (trajectory_file.empty() && state_file.empty()) throw std::invalid_argument("give --trajectory or --state");
     const Model model = loadRobotFile(robot_file);
-    ViewScene scene;
-    scene.margin = margin;
-    scene.title = !title.empty() ? title : trajectory_file.empty() ? state_file : trajectory_file;
     VecX q_default = neutralConfiguration(model);
     if (!start_file.empty()) q_default = loadStateFile(model, start_file).q;
+    ConfigurationSamples samples;
     if (!state_file.empty()) {
-      scene.samples.time = {0.0};
-      scene.samples.q = {loadStateFile(model, state_file).q};
+      samples.time = {0.0};
+      samples.q = {loadStateFile(model, state_file).q};
     } else {
-      scene.samples = loadTrajectoryCsv(model, trajectory_file, q_default);
+      samples = loadTrajectoryCsv(model, trajectory_file, q_default);
     }
-    if (!target_file.empty()) {
-      scene.world.push_back(targetWorldObject(loadTargetFile(target_file)));
-      if (loadYamlFile(target_file).optional("handles")) scene.grasps = apps::viewGrasps(loadCaptureTarget(model, target_file));
-    }
+    const ViewScene scene = apps::captureViewScene(model, std::move(samples), target_file, margin,
+                                                   !title.empty() ? title : !state_file.empty() ? state_file : trajectory_file);
     ViewOptions options;
     options.max_frames = max_frames;
     if (!camera.empty()) {
