@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "collision/clearance.hpp"
 #include "collision/target_file.hpp"
 #include "core/joint_trajectory.hpp"
 #include "core/kinematics.hpp"
@@ -293,6 +294,45 @@ TEST_F(SrviewBrowser, SliderMovesTheArms) {
   const Eigen::Vector3d p0 = at0.image.at(int(before.x()), int(before.y()));
   const Eigen::Vector3d p1 = at1.image.at(int(before.x()), int(before.y()));
   EXPECT_GT((p0 - p1).norm(), 30.0);
+}
+
+// Bodies closer than the margin to some other body turn red. With a 1.2 m
+// margin at the stowed posture the base (0.055 m from arm 1's link 2) is
+// below it and the target (over 1.6 m from everything) is not, as the
+// collision library says independently of the page.
+TEST_F(SrviewBrowser, BodiesBelowTheMarginAreRed) {
+  const double margin = 1.2;
+  const std::string state_page = directory_->file("stowed.html");
+  const testing::CommandResult written = runCommand(
+      SRW_APPS_DIR "/srview",
+      {SRW_DATA_DIR "/robots/he2013.yaml", "--state", SRW_DATA_DIR "/states/paper_initial.yaml", "--target",
+       SRW_DATA_DIR "/targets/reference.yaml", "--margin", std::to_string(margin), "--output", state_page},
+      directory_->path());
+  ASSERT_EQ(written.exit_code, 0) << written.err;
+  const Model& model = testing::referenceRobot();
+  const Target target = loadTargetFile(SRW_DATA_DIR "/targets/reference.yaml");
+  const CollisionModel cm(model, {targetWorldObject(target)});
+  CollisionData cd(cm);
+  updatePlacements(cm, cd, q0_);
+  double base_clearance = INFINITY, target_clearance = INFINITY;
+  for (int p = 0; p < static_cast<int>(cm.pairs().size()); ++p) {
+    const double d = pairDistance(cm, cd, p).distance;
+    for (int o : {cm.pairs()[p].first, cm.pairs()[p].second}) {
+      if (cm.objects()[o].name == "base") base_clearance = std::min(base_clearance, d);
+      if (cm.objects()[o].name == target.name) target_clearance = std::min(target_clearance, d);
+    }
+  }
+  ASSERT_LT(base_clearance, margin);
+  ASSERT_GT(target_clearance, margin);
+
+  const std::string saved_page = page_;
+  page_ = state_page;
+  const Camera camera{Vec3(-4.0, -7.0, 3.5), Vec3(1.2, 0.0, 0.0)};
+  const Rendered r = render("below_margin", camera.urlParameters());
+  page_ = saved_page;
+  expectCleanPage(r);
+  EXPECT_EQ(paintName(paintAt(r.image, project(camera, q0_.head<3>()))), std::string("below-margin"));
+  EXPECT_EQ(paintName(paintAt(r.image, project(camera, target.X_IT * target.p_TBox))), std::string("target"));
 }
 
 }  // namespace
