@@ -281,8 +281,9 @@ int main(int argc, char** argv) {
       writeFileAtomically(out.file("history.csv"), historyCsv(model, plan));
       files.insert(files.end(), {"trajectory.csv", "execute.yaml", "history.csv"});
       if (view) {
-        const ViewScene scene = apps::captureViewScene(model, loadTrajectoryCsv(model, out.file("trajectory.csv"), start.state.q),
-                                                       target_file, margin, "srplan: " + target_file);
+        ConfigurationSamples samples = loadTrajectoryCsv(model, out.file("trajectory.csv"), start.state.q);
+        keepCentreOfMassFixed(model, samples);  // the base translates as the plan predicts
+        const ViewScene scene = apps::captureViewScene(model, samples, target_file, margin, "srplan: " + target_file);
         writeFileAtomically(out.file("view.html"), viewPage(model, scene).html);
         files.push_back("view.html");
       }

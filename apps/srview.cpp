@@ -27,13 +27,15 @@ int main(int argc, char** argv) {
       "  srview ROBOT --trajectory CSV [--start STATE] [--target TARGET] --output FILE.html\n"
       "  srview ROBOT --state STATE [--target TARGET] --output FILE.html\n"
       "CSV: a plan's trajectory.csv (base attitude as planned) or srexec's history.csv (base pose as\n"
-      "simulated); base columns absent are taken from --start. The page's URL takes #time=T,\n"
-      "#camera=px,py,pz,tx,ty,tz, #up=..., #fov=DEG, #play=1, #speed=S (view/page.js).\n"
+      "simulated); base columns absent are taken from --start; --fixed-com for a plan's base position.\n"
+      "The page's URL takes #time=T, #camera=px,py,pz,tx,ty,tz, #up=..., #fov=DEG, #play=1, #speed=S\n"
+      "(view/page.js).\n"
       "Exit codes: 0 written, 2 bad input, 3 internal error (e.g. three.js, libjs-three, missing)."};
   std::string robot_file, trajectory_file, state_file, start_file, target_file, output, title;
   double margin = 0.02;
   int max_frames = ViewOptions{}.max_frames;
   std::vector<double> camera;
+  bool fixed_com = false;
   app.add_option("robot", robot_file, "robot file (YAML, srw-robot/1)")->required();
   auto* trajectory_option = app.add_option("--trajectory", trajectory_file, "time history (CSV: trajectory.csv, history.csv)");
   app.add_option("--state", state_file, "one state (srw-state/1)")->excludes(trajectory_option);
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--margin", margin, "clearance below which bodies are red [m] (default 0.02)")->check(CLI::NonNegativeNumber);
   app.add_option("--max-frames", max_frames, "instants kept in the page (default 1500; closest approaches always kept)")
       ->check(CLI::Range(2, 1000000));
+  app.add_flag("--fixed-com", fixed_com,
+               "move the base so the system centre of mass stays put (a plan's trajectory.csv: attitude only)");
   app.add_option("--title", title, "page title (default: the input file)");
   app.add_option("--camera", camera, "initial camera: px,py,pz,tx,ty,tz (position, look-at, m)")->delimiter(',')->expected(6);
   if (const auto exit_code = apps::parseCommandLine(app, argc, argv)) return *exit_code;
@@ -58,6 +62,7 @@ int main(int argc, char** argv) {
       samples.q = {loadStateFile(model, state_file).q};
     } else {
       samples = loadTrajectoryCsv(model, trajectory_file, q_default);
+      if (fixed_com) keepCentreOfMassFixed(model, samples);
     }
     const ViewScene scene = apps::captureViewScene(model, std::move(samples), target_file, margin,
                                                    !title.empty() ? title : !state_file.empty() ? state_file : trajectory_file);

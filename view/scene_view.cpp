@@ -167,6 +167,17 @@ std::vector<int> decimatedSamples(int samples, int max_frames, const std::vector
   return kept;
 }
 
+void keepCentreOfMassFixed(const Model& model, ConfigurationSamples& samples) {
+  if (samples.q.empty()) return;
+  Data data(model);
+  auto centreOfMass = [&](const VecX& q) {
+    forwardKinematics(model, data, q);
+    return srw::centerOfMass(model, data);
+  };
+  const Vec3 c0 = centreOfMass(samples.q.front());
+  for (VecX& q : samples.q) q.head<3>() += c0 - centreOfMass(q);
+}
+
 ViewPage viewPage(const Model& model, const ViewScene& scene, const ViewOptions& options) {
   const ConfigurationSamples& samples = scene.samples;
   const int n = static_cast<int>(samples.q.size());

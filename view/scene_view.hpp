@@ -83,6 +83,14 @@ std::string threeJsDirectory();
 /// `must_keep`: indices kept whatever the stride.
 std::vector<int> decimatedSamples(int samples, int max_frames, const std::vector<int>& must_keep);
 
+/// Moves the base of every sample so that the system centre of mass stays
+/// where it is at the first sample: free flight with zero linear momentum
+/// and no external force (a plan's trajectory.csv gives the base attitude,
+/// not its position; the planner's relation p_IB = c_I - R_IB c_B(q)).
+/// Attitudes and joints are kept. The whole robot translates rigidly with
+/// its base, so each sample is shifted by c(first) - c(sample).
+void keepCentreOfMassFixed(const Model& model, ConfigurationSamples& samples);
+
 /// Builds the page. Throws std::invalid_argument for an empty history or
 /// configurations of the wrong size, std::runtime_error when three.js is
 /// missing.
