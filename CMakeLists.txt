@@ -21,6 +21,13 @@ find_package(nlohmann_json REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 
 # MuJoCo is a cross-check only: tests and benchmarks, never libraries or apps.
+# Without it the cross-checks are not built; on CI (CI=true, as .ci/run sets)
+# that is an error, so a machine that lost the package cannot pass quietly.
+option(SRW_REQUIRE_MUJOCO "Fail the configuration when MuJoCo (the cross-check) is missing" OFF)
+set(srw_mujoco_required ${SRW_REQUIRE_MUJOCO})
+if("$ENV{CI}" MATCHES "^([Tt][Rr][Uu][Ee]|1|[Yy][Ee][Ss]|[Oo][Nn])$")
+  set(srw_mujoco_required ON)  # read at every configure, not cached
+endif()
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY mujoco)
 if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
@@ -29,9 +36,13 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
   target_include_directories(srw_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
   target_link_libraries(srw_mujoco INTERFACE ${MUJOCO_LIBRARY})
   message(STATUS "MuJoCo found: cross-check tests and benchmarks enabled")
+elseif(srw_mujoco_required AND SRW_BUILD_TESTS)
+  message(FATAL_ERROR "MuJoCo not found (libmujoco-dev: .ci/install-deps installs it), and the "
+                      "MuJoCo cross-checks are required here (SRW_REQUIRE_MUJOCO, on when CI=true)")
 else()
   set(SRW_HAVE_MUJOCO OFF)
-  message(STATUS "MuJoCo not found: cross-check tests and benchmarks disabled")
+  message(WARNING "MuJoCo not found: the MuJoCo cross-checks are NOT built; ctest reports each "
+                  "as skipped. Install libmujoco-dev (.ci/install-deps) to run them.")
 endif()
 
 # Warnings for our own code only.

@@ -1,7 +1,8 @@
 # Tests mirror the source folders. Every tests/<folder>/test_*.cpp is one
 # GoogleTest executable linked to that folder's library; files named
 # test_mujoco_*.cpp are cross-checks against MuJoCo, built only when it is
-# installed.
+# installed; without it each becomes a ctest entry that reports itself
+# skipped (and CI refuses to configure: SRW_REQUIRE_MUJOCO).
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
@@ -22,6 +23,9 @@ function(srw_add_test_folder folder)
     set(libraries ${ARGN})
     if(name MATCHES "^test_mujoco_")
       if(NOT SRW_HAVE_MUJOCO)
+        add_test(NAME ${folder}.${name}.skipped_without_mujoco
+                 COMMAND sh -c "echo 'SKIPPED: ${name} needs MuJoCo (libmujoco-dev), which was not found'; exit 77")
+        set_tests_properties(${folder}.${name}.skipped_without_mujoco PROPERTIES SKIP_RETURN_CODE 77)
         continue()
       endif()
       list(APPEND libraries srw_mujoco)

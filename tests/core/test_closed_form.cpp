@@ -18,6 +18,7 @@
 #include "core/kinematics.hpp"
 #include "core/robot_file.hpp"
 #include "tests/support/random_state.hpp"
+#include "tests/support/reference_robot.hpp"
 
 namespace srw {
 namespace {
@@ -400,6 +401,124 @@ TEST(ReferenceRobotByHand, FirstJointSwingsTheStraightArmAboutTheMountZAxis) {
   forwardKinematics(model, data, q);
   const Vec3 expected(0.65, 2.62, 0.6928 + 0.04);
   EXPECT_LT((toolPose(model, data, 0).translation() - expected).norm(), 1e-12);
+}
+
+// Joints 2-7 of arm 1 turned one at a time by +90 deg from the straight
+// posture, by hand from the digest. Straight, in the mount frame (= base
+// frame for arm 1), the hinges are the running sums of Table 2:
+//   o2 = (0.12, 0, 0.1), o3 = (1.12, 0, 0.22), o4 = (2.27, 0, 0.34),
+//   o5 = (2.42, 0, 0.34), o6 = (2.52, 0, 0.34), o7 = (2.62, 0, 0.34),
+// and the tool point is o7 + (0, 0, -0.3) = (2.62, 0, 0.04). Turning joint j
+// by 90 deg rotates the outboard chain about its axis through o_j:
+//   about -y: (x, y, z) -> (-z, y, x)   (the arm lifts: +x goes to +z)
+//   about +z: (x, y, z) -> (-y, x, z)
+//   about +x: (x, y, z) -> (x, -z, y)
+// applied to tool - o_j; the tool frame turns by the same rotation. The
+// mount point (0.65, 0, 0.6928) is then added. Joint 7's axis passes through
+// the tool point, so only the tool's orientation pins its sign.
+TEST(ReferenceRobotByHand, EachOfJointsTwoToSevenTurnedByNinetyDegrees) {
+  const Model& model = testing::referenceRobot();
+  Data data(model);
+  Mat3 about_minus_y, about_z, about_x;
+  about_minus_y << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  about_z << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  about_x << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  struct Case {
+    int joint;  // 1-based, arm 1
+    Vec3 tool;  // p_IT, base at the origin with identity attitude
+    Mat3 R_IT;
+  };
+  const std::vector<Case> cases = {
+      // tool - o2 = (2.5, 0, -0.06) -> (0.06, 0, 2.5); + o2 = (0.18, 0, 2.6)
+      {2, Vec3(0.65 + 0.18, 0.0, 0.6928 + 2.6), about_minus_y},
+      // tool - o3 = (1.5, 0, -0.18) -> (0.18, 0, 1.5); + o3 = (1.30, 0, 1.72)
+      {3, Vec3(0.65 + 1.30, 0.0, 0.6928 + 1.72), about_minus_y},
+      // tool - o4 = (0.35, 0, -0.3) -> (0.3, 0, 0.35); + o4 = (2.57, 0, 0.69)
+      {4, Vec3(0.65 + 2.57, 0.0, 0.6928 + 0.69), about_minus_y},
+      // tool - o5 = (0.2, 0, -0.3) -> (0, 0.2, -0.3); + o5 = (2.42, 0.2, 0.04)
+      {5, Vec3(0.65 + 2.42, 0.2, 0.6928 + 0.04), about_z},
+      // tool - o6 = (0.1, 0, -0.3) -> (0.1, 0.3, 0); + o6 = (2.62, 0.3, 0.34)
+      {6, Vec3(0.65 + 2.62, 0.3, 0.6928 + 0.34), about_x},
+      // tool - o7 = (0, 0, -0.3) lies on the axis: unchanged
+      {7, Vec3(0.65 + 2.62, 0.0, 0.6928 + 0.04), about_z},
+  };
+  for (const Case& c : cases) {
+    VecX q = neutralConfiguration(model);
+    q[model.jointConfigIndex(c.joint - 1)] = kPi / 2.0;
+    forwardKinematics(model, data, q);
+    const Eigen::Isometry3d X_IT = toolPose(model, data, 0);
+    EXPECT_LT((X_IT.translation() - c.tool).norm(), 1e-12) << "joint " << c.joint << ": "
+                                                           << X_IT.translation().transpose();
+    EXPECT_LT((X_IT.linear() - c.R_IT).cwiseAbs().maxCoeff(), 1e-12) << "joint " << c.joint;
+  }
+  // The same turn of joint 2 on arm 2: the mount frame is the base frame
+  // turned by -120 deg about x, (x, y, z) -> (x, -y/2 + z sqrt(3)/2,
+  // -y sqrt(3)/2 - z/2), so (0.18, 0, 2.6) lands at (0.18, 1.3 sqrt(3), -1.3)
+  // from the mount point (0.65, 0.6, -0.3464).
+  VecX q = neutralConfiguration(model);
+  q[model.jointConfigIndex(model.arms[1].first_joint + 1)] = kPi / 2.0;
+  forwardKinematics(model, data, q);
+  EXPECT_LT((toolPose(model, data, 1).translation() - Vec3(0.83, 0.6 + 1.3 * std::sqrt(3.0), -0.3464 - 1.3)).norm(),
+            1e-12);
+}
+
+// The paper's stowed posture, q = [-7.02, 155.24, -142.08, -13.15, -3.37, 0,
+// 0] deg, by hand. Joints 2-4 share the axis -y, so after joint 1 the chain
+// up to link 4 is planar in the link-1 x-z plane: with P(a)(x, z) =
+// (x cos a - z sin a, x sin a + z cos a) (a turn by a about -y) and
+// a2 = q2, a3 = q2 + q3, a4 = a3 + q4,
+//   o3 = o2 + P(a2)(1, 0.12), o4 = o3 + P(a3)(1.15, 0.12), o5 = o4 + P(a4)(0.15, 0).
+// Joint 5 turns about link 4's z, joints 6 and 7 are at zero, so links 5-7
+// share one frame, and with link 4's axes ex4 = (cos a4, 0, sin a4),
+// ez4 = (-sin a4, 0, cos a4):
+//   tool = o5 + 0.2 (cos q5 ex4 + sin q5 e_y) - 0.3 ez4   (link-1 axes),
+// then turned by q1 about z and placed at the mount. Every arm starts there
+// (the paper gives arm 1 and calls the arms identical); the tool frame is
+// R_mount Rz(q1) Rot(-y, a4) Rz(q5).
+TEST(ReferenceRobotByHand, ToolPointsOfTheStowedPosture) {
+  const Model& model = testing::referenceRobot();
+  Data data(model);
+  const double deg = kPi / 180.0;
+  const double q1 = -7.02 * deg, q2 = 155.24 * deg, q3 = -142.08 * deg, q4 = -13.15 * deg, q5 = -3.37 * deg;
+  const auto planar = [](double a, double x, double z) {
+    return Eigen::Vector2d(x * std::cos(a) - z * std::sin(a), x * std::sin(a) + z * std::cos(a));
+  };
+  const double a2 = q2, a3 = q2 + q3, a4 = a3 + q4;
+  const Eigen::Vector2d o2(0.12, 0.1);
+  const Eigen::Vector2d o3 = o2 + planar(a2, 1.0, 0.12);
+  const Eigen::Vector2d o4 = o3 + planar(a3, 1.15, 0.12);
+  const Eigen::Vector2d o5 = o4 + planar(a4, 0.15, 0.0);
+  const Vec3 ex4(std::cos(a4), 0.0, std::sin(a4)), ez4(-std::sin(a4), 0.0, std::cos(a4));
+  const Vec3 tool_link1 = Vec3(o5[0], 0.0, o5[1]) + 0.2 * (std::cos(q5) * ex4 + std::sin(q5) * Vec3::UnitY()) - 0.3 * ez4;
+  const Vec3 tool_mount(std::cos(q1) * tool_link1.x() - std::sin(q1) * tool_link1.y(),
+                        std::sin(q1) * tool_link1.x() + std::cos(q1) * tool_link1.y(), tool_link1.z());
+  const Mat3 R_mount_tool = Eigen::AngleAxisd(q1, Vec3::UnitZ()).toRotationMatrix() *
+                            Eigen::AngleAxisd(a4, -Vec3::UnitY()).toRotationMatrix() *
+                            Eigen::AngleAxisd(q5, Vec3::UnitZ()).toRotationMatrix();
+  const Vec3 mount_point[3] = {{0.65, 0.0, 0.6928}, {0.65, 0.6, -0.3464}, {0.65, -0.6, -0.3464}};
+
+  const double stowed_joints[5] = {q1, q2, q3, q4, q5};
+  VecX q = neutralConfiguration(model);
+  for (int arm = 0; arm < 3; ++arm)
+    for (int j = 0; j < 5; ++j) q[model.jointConfigIndex(7 * arm + j)] = stowed_joints[j];
+  forwardKinematics(model, data, q);
+  for (int arm = 0; arm < 3; ++arm) {
+    const Mat3 R_B_mount = Eigen::AngleAxisd(-120.0 * arm * deg, Vec3::UnitX()).toRotationMatrix();
+    const Eigen::Isometry3d X_IT = toolPose(model, data, arm);
+    EXPECT_LT((X_IT.translation() - (mount_point[arm] + R_B_mount * tool_mount)).norm(), 1e-12) << "arm " << arm + 1;
+    EXPECT_LT((X_IT.linear() - R_B_mount * R_mount_tool).cwiseAbs().maxCoeff(), 1e-12) << "arm " << arm + 1;
+  }
+  // Folded back over the base, not into it (the digest's reason for the
+  // axis signs): the elbow o3 lies behind the mount face (base x = 0.65),
+  // above the base cylinder (radius 0.70 about base x) by some 0.4 m.
+  const double elbow_x = 0.65 + std::cos(q1) * o3[0];
+  const double elbow_radius = 0.6928 + o3[1];  // arm 1: the mount frame's z is the base's
+  EXPECT_LT(elbow_x, 0.0);
+  EXPECT_GT(elbow_radius, 0.70 + 0.3);
+  // The shipped state file is this posture on every arm.
+  const VecX& stowed = testing::stowedState().q;
+  for (int joint = 0; joint < model.nj; ++joint)
+    EXPECT_NEAR(stowed[model.jointConfigIndex(joint)], q[model.jointConfigIndex(joint)], 1e-15) << "joint " << joint;
 }
 
 }  // namespace
