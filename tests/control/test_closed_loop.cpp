@@ -12,6 +12,7 @@
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/rotation.hpp"
+#include "tests/support/expect_documented.hpp"
 
 namespace srw {
 namespace {
@@ -143,8 +144,17 @@ TEST(PaperScenario, ConvergesBelowOneNanoradianWithinTheLimitsWithoutChatter) {
   // changes exactly by the base torque's impulse.
   EXPECT_LT(result.linear_momentum_drift, 1e-6);   // kg m/s (3810 kg moving at ~0.05 m/s)
   EXPECT_LT(result.angular_momentum_drift, 1e-6);  // kg m^2/s (impulse ~ 100 kg m^2/s)
+  // The figures README.md and control/README.md quote for this run.
+  using namespace documented;
+  EXPECT_TRUE(sameTime(result.settling_time, kPaperSettling_s));
+  EXPECT_TRUE(sameTime(result.precision_time, kPaperPrecisionFrom_s));
+  // V non-increasing at every control instant, saturation and all.
+  EXPECT_EQ(result.V_increasing_steps, 0);
+  // The step asks for what no actuator has at t = 0.
+  const VecX& first = result.history.front().commanded;
+  EXPECT_TRUE(sameRelative(first.head<3>().cwiseAbs().maxCoeff(), kPaperInitialBaseTorque_Nm));
+  EXPECT_TRUE(sameRelative(first.tail(first.size() - 3).cwiseAbs().maxCoeff(), kPaperInitialJointTorque_Nm));
   RecordProperty("sign_changes", result.sign_changes);
-  RecordProperty("V_increasing_steps", result.V_increasing_steps);
   RecordProperty("V_max_relative_increase", scientific(result.V_max_relative_increase));
 }
 

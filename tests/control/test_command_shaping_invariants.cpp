@@ -13,7 +13,8 @@
 //   of the set-point (with the measured tracking error) and by the law's error
 //   dynamics after the command's end.
 //
-// The problem (header comment of command_shaping.hpp): along
+// The problem (header comment of command_shaping.hpp), with g computed from
+// core's full mass matrix, not the control model's code (pathInertia): along
 // Theta(sigma) = Theta_0 + Delta sigma, with g(sigma) = A(Theta) Mc(Theta) Delta
 // (A = blockdiag(E^-T, 1)), the feed-forward is g(sigma) sigma_dd, so
 // |sigma_dd| <= a(sigma) = min_i f T_max,i / |g_i(sigma)|. With v = sigma_dot^2,
@@ -35,6 +36,7 @@
 #include "control/simulation.hpp"
 #include "tests/support/paper_scenario.hpp"
 #include "control/tracking_law.hpp"
+#include "core/dynamics.hpp"
 
 namespace srw {
 namespace {
@@ -66,19 +68,36 @@ CommandShaping shapingWith(double fraction, int intervals = 200) {
   return shaping;
 }
 
-// g(sigma) = A(Theta) Mc(Theta) Delta at Theta = Theta_0 + Delta sigma:
-// the actuator torques per unit sigma_dd (no velocity terms).
+// g(sigma) = A(Theta) Mc(Theta) Delta at Theta = Theta_0 + Delta sigma: the
+// actuator torques per unit sigma_dd (no velocity terms), computed here from
+// core's full mass matrix and the kinematics alone, not from the control
+// model's code. With nu = [w_IB_B; q_dot] = B Theta_dot, B = blockdiag(E, 1)
+// and Mc = B^T M_nn B, A B^T = 1, so g = M_nn (B Delta): the torques that
+// give the body rates nu_dot = B Delta sigma_dd. M_nn is M's block for nu
+// with the base translation locked (paper), or with it eliminated at zero
+// linear momentum (M_nn - M_nt M_tt^-1 M_tn). E is the z-y-x rate map,
+// w_IB_B = E [roll_dot, pitch_dot, yaw_dot], written from its formula.
 VecX pathInertia(const Model& model, Data& data, ControlModelKind kind, const VecX& start, const VecX& delta,
                  double sigma) {
   const int n = 3 + model.nj;
   const VecX theta = start + delta * sigma;
-  VecX q(model.nq), u(model.nv), g(n);
-  plantStateFromControlState(model, theta, VecX::Zero(n), Vec3::Zero(), Vec3::Zero(), q, u);
-  MatX Mc;
-  controlMassMatrix(model, data, q, kind, Mc);
-  const VecX Tc = Mc * delta;
-  actuatorTorquesFromControlTorque(theta.head<3>(), Tc, g);
-  return g;
+  const double roll = theta[0], pitch = theta[1], yaw = theta[2];
+  const Eigen::Quaterniond attitude(Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
+                                    Eigen::AngleAxisd(roll, Vec3::UnitX()));
+  VecX q = VecX::Zero(model.nq);
+  q.segment<4>(3) << attitude.w(), attitude.x(), attitude.y(), attitude.z();
+  q.tail(model.nj) = theta.tail(model.nj);
+  const MatX M = massMatrix(model, data, q);
+  MatX M_nn = M.bottomRightCorner(n, n);
+  if (kind == ControlModelKind::ZeroLinearMomentum)
+    M_nn -= M.block(3, 0, n, 3) * M.topLeftCorner<3, 3>().ldlt().solve(M.block(0, 3, 3, n));
+  Mat3 E;
+  E << 1.0, 0.0, -std::sin(pitch),                                       //
+      0.0, std::cos(roll), std::sin(roll) * std::cos(pitch),            //
+      0.0, -std::sin(roll), std::cos(roll) * std::cos(pitch);
+  VecX nu_per_sigma = delta;
+  nu_per_sigma.head<3>() = E * delta.head<3>();
+  return M_nn * nu_per_sigma;
 }
 
 // a = min_i f T_max,i / |g_i| over the actuators that must act.

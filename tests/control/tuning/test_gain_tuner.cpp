@@ -12,6 +12,7 @@
 #include "control/simulation.hpp"
 #include "control/tuning/gain_tuner.hpp"
 #include "control/tuning/tuning_objective.hpp"
+#include "tests/support/expect_documented.hpp"
 
 namespace srw {
 namespace {
@@ -61,8 +62,9 @@ TEST(PaperLaw, TunedGainsSettleFasterThanTheDefaultsAndThanTheBestScalarK) {
     }
   }
   ASSERT_TRUE(std::isfinite(best_scalar));
-  RecordProperty("best_scalar_K", text(best_k));
-  RecordProperty("best_scalar_settling_time_s", text(best_scalar));
+  // control/tuning/README.md: 8.30 s at K = 5 (the K sweep's last row).
+  EXPECT_EQ(best_k, documented::kBestScalarK);
+  EXPECT_TRUE(documented::sameTime(best_scalar, documented::kBestScalarSettling_s));
 
   TuningSettings settings;  // K grouped (10 values), Lambda fixed at I: the paper's law
   settings.global_algorithm = "none";
@@ -74,7 +76,10 @@ TEST(PaperLaw, TunedGainsSettleFasterThanTheDefaultsAndThanTheBestScalarK) {
   const TuningResult result = tuneGains(model, paper().scenario, settings);
   ASSERT_EQ(result.status, TuningResult::Status::Tuned) << result.message;
   RecordProperty("tuned_settling_time_s", text(result.tuned_settling_time));
-  RecordProperty("default_settling_time_s", text(result.initial_settling_time));
+  EXPECT_TRUE(documented::sameTime(result.initial_settling_time, documented::kPaperSettling_s));
+  // The automatic horizon the README quotes for the paper defaults.
+  EXPECT_TRUE(documented::sameTime(automaticHorizon(result.initial_settling_time, 40.0),
+                                   documented::kPaperTuningHorizon_s));
   EXPECT_LT(result.tuned_settling_time, result.initial_settling_time);
   EXPECT_LT(result.tuned_settling_time, best_scalar);
   // Over the full duration: the paper's precision, limits respected, the law

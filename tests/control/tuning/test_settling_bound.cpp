@@ -14,9 +14,12 @@
 #include "core/kinematics.hpp"
 #include "core/robot_file.hpp"
 #include "core/rotation.hpp"
+#include "tests/support/expect_documented.hpp"
 
 namespace srw {
 namespace {
+
+using namespace documented;
 
 constexpr double kDegree = M_PI / 180.0;
 
@@ -91,6 +94,7 @@ TEST(PerAxisBound, APureBasePitchStepIsTheBangBangTimeOnTheLockedInertia) {
   // The orientation: about 6100 kg m^2, at least about 3.6 s.
   EXPECT_GT(I_yy, 5876.0);  // more than the base alone
   EXPECT_GT(bound.time, 3.5);
+  EXPECT_TRUE(sameTime(bound.time, kPurePitchStep_s));  // control/tuning/README.md
   RecordProperty("pitch_only_bound_s", std::to_string(bound.time));
   RecordProperty("locked_inertia_yy_kg_m2", std::to_string(I_yy));
 }
@@ -115,6 +119,18 @@ TEST(PerAxisBound, ThePaperManoeuvreIsLimitedByTheBigJointsAndTheBasePitch) {
   EXPECT_NEAR(pitch.distance, 3.0 * kDegree, 1e-12);
   EXPECT_GT(pitch.time, 2.9);
   EXPECT_LT(pitch.time, 2.0 * std::sqrt(pitch.momentum_distance / pitch.force_limit));
+  // The figures control/tuning/README.md and README.md quote.
+  const AxisSettlingBound& limiting_axis = bound.axes[bound.limiting_axis];
+  EXPECT_EQ(limiting, "arm2/link2");
+  EXPECT_TRUE(sameTime(bound.time, kPerAxisFigure_s));
+  EXPECT_TRUE(sameRelative(limiting_axis.momentum_distance, kPerAxisMomentumDistance));
+  EXPECT_NEAR(limiting_axis.distance, 155.24 * kDegree, 1e-12);
+  EXPECT_EQ(bound.base_time, pitch.time);
+  EXPECT_TRUE(sameTime(pitch.time, kBaseAxesBound_s));
+  EXPECT_TRUE(sameRelative(pitch.momentum_distance, kPitchMomentumDistance));
+  EXPECT_TRUE(sameTime(2.0 * std::sqrt(pitch.momentum_distance / pitch.force_limit), kPitchRestToRest_s));
+  EXPECT_TRUE(sameRelative(kTunedSettling_s / bound.time, kTunedOverPerAxis));
+  EXPECT_TRUE(sameRelative(kTunedSettling_s / pitch.time, kTunedOverBaseAxes));
   RecordProperty("per_axis_bound_s", std::to_string(bound.time));
   RecordProperty("per_axis_limiting", limiting);
   RecordProperty("base_pitch_bound_s", std::to_string(pitch.time));
@@ -165,10 +181,14 @@ TEST_P(MomentumBalance, TheBaseTorqueSuppliesTheMomentumDistanceOfTheActualPath)
     impulse_moment += (T - s.time - 0.5 * dt) * dt * Tc;
   }
   const SettlingBound bound = perAxisSettlingBound(model, scenario);
+  // control/tuning/README.md: within 1 % (roll, yaw) and 8 % (pitch); the
+  // actual path's D within 3 % of the straight path's.
   for (int i = 0; i < 3; ++i) {
     SCOPED_TRACE(bound.axes[i].name);
-    EXPECT_NEAR(impulse_moment[i], D_path[i], 0.1 * std::abs(D_path[i]));
-    EXPECT_NEAR(std::abs(D_path[i]), bound.axes[i].momentum_distance, 0.05 * bound.axes[i].momentum_distance);
+    const double balance = i == 1 ? kMomentumBalancePitch : kMomentumBalanceRollYaw;
+    EXPECT_NEAR(impulse_moment[i], D_path[i], balance * std::abs(D_path[i]));
+    EXPECT_NEAR(std::abs(D_path[i]), bound.axes[i].momentum_distance,
+                kPathMomentumDistance * bound.axes[i].momentum_distance);
   }
   for (int i = 0; i < n; ++i) EXPECT_GE(run.coordinates[i].settling_time, bound.axes[i].time) << bound.axes[i].name;
   EXPECT_GE(run.settling_time, bound.time);
@@ -219,8 +239,8 @@ TEST(TimeOptimal, OnASmallRobotTheManoeuvreHoldsBetweenTheNodes) {
   // with 128 intervals; 16 give 70 %) and the base force at zero.
   const TimeOptimalCheck check = checkTimeOptimal(model, loaded.scenario, optimal);
   RecordProperty("max_torque_ratio_between_nodes", std::to_string(check.max_torque_ratio));
-  EXPECT_LT(check.max_torque_ratio, 1.1);
-  EXPECT_GT(check.max_torque_ratio, 0.99);  // time-optimal: some actuator at its limit
+  EXPECT_TRUE(sameRelative(check.max_torque_ratio, kSmallRobotTorqueRatioBetweenNodes));
+  EXPECT_TRUE(sameTime(optimal.time, kSmallRobotTimeOptimal_s));
   EXPECT_LT(check.max_base_force, 1e-6);    // no force on the base, by construction
   // A feasible manoeuvre of the plant does not beat the base axes' momentum
   // bound. (It does beat the joints' straight-path estimate: the shoulder's
@@ -229,6 +249,8 @@ TEST(TimeOptimal, OnASmallRobotTheManoeuvreHoldsBetweenTheNodes) {
   double base_bound = 0.0;
   for (int i = 0; i < 3; ++i) base_bound = std::max(base_bound, bound.axes[i].time);
   EXPECT_GE(optimal.time, 0.95 * base_bound);
+  EXPECT_TRUE(sameTime(bound.time, kSmallRobotShoulderFigure_s));
+  EXPECT_LT(optimal.time, bound.time);
   RecordProperty("per_axis_estimate_s", std::to_string(bound.time));
   RecordProperty("base_axes_bound_s", std::to_string(base_bound));
 }

@@ -16,6 +16,7 @@
 
 #include "control/execution_report.hpp"
 #include "control/scenario.hpp"
+#include "tests/support/expect_documented.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
 
@@ -80,7 +81,8 @@ TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSr
   std::string tuning = readFile(SRW_DATA_DIR "/tuning/paper_shaped.yaml");
   // (an evaluation budget, so the run repeats: the clock must not bind even
   // on a loaded machine).
-  tuning.replace(tuning.find("max_evaluations: 1600"), 21, "max_evaluations: 1000");
+  tuning.replace(tuning.find("max_evaluations: 1600"), 21,
+                 "max_evaluations: " + std::to_string(documented::kSrtuneTestEvaluations));
   tuning.replace(tuning.find("max_wall_time: 600"), 18, "max_wall_time: 900");
   const std::string tuning_file = write("tuning.yaml", tuning);
   const fs::path output = directory_ / "tuned";
@@ -133,11 +135,17 @@ TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSr
   RecordProperty("tuned_over_bound", std::to_string(ratio));
   RecordProperty("evaluations", std::to_string(report["search"]["evaluations"].get<int>()));
   RecordProperty("search_wall_time_s", std::to_string(report["search"]["search_wall_time_s"].get<double>()));
-  // With Lambda free the paper law's rate-1 bound is gone, and the shaping
-  // removes the exponential tail: faster than the paper law's best K over a
-  // sweep (8.3 s at K = 5, control/README.md) and than the gains alone
-  // (6.5 s, control/tuning/README.md) ...
-  EXPECT_LT(tuned, 6.5);
+  // The figures control/tuning/README.md quotes for this run (a seed and an
+  // evaluation budget repeat it exactly). They imply what the ratio checks
+  // above only bound: faster than the gains alone (6.5 s) and than the
+  // paper law's best scalar K (8.3 s).
+  EXPECT_EQ(report["search"]["evaluations"].get<int>(), documented::kSrtuneTestEvaluations);
+  EXPECT_TRUE(documented::sameTime(initial, documented::kPaperSettling_s));
+  EXPECT_TRUE(documented::sameTime(tuned, documented::kSrtuneTestSettling_s));
+  EXPECT_TRUE(documented::sameRelative(ratio, documented::kSrtuneTestOverPerAxis));
+  EXPECT_TRUE(documented::sameRelative(base_ratio, documented::kSrtuneTestOverBaseAxes));
+  EXPECT_TRUE(documented::sameTime(bound, documented::kPerAxisFigure_s));
+  EXPECT_TRUE(documented::sameTime(base_bound, documented::kBaseAxesBound_s));
 
   // srexec reads the gains file as it is, and finds the same settling time.
   ASSERT_TRUE(fs::exists(kSrexec));
