@@ -3,7 +3,8 @@
 /// Every figure the READMEs quote about the reference manoeuvre, as the tests
 /// assert it: the documented value and its tolerance live here, once, and
 /// the READMEs cite this file (README.md, control/README.md,
-/// control/tuning/README.md). Change a figure in both places or the suite
+/// control/tuning/README.md, planning/README.md). Change a figure in both
+/// places or the suite
 /// fails. Speed figures (wall times, evaluations per second, real-time
 /// factors) are not here: they are measured by the benchmarks, never
 /// asserted.
@@ -134,5 +135,14 @@ inline constexpr double kBestScalarSettling_s = 8.295;
 inline constexpr double kSmallRobotTimeOptimal_s = 1.99;
 inline constexpr double kSmallRobotTorqueRatioBetweenNodes = 1.043;
 inline constexpr double kSmallRobotShoulderFigure_s = 2.29;
+
+// ---------------------------------------------------------------------------
+// Capture planning (planning/README.md, "Base modes"): the reference capture
+// (data/targets/capture_reference.yaml, free base, seed 1). The README gives
+// orders of magnitude ("~1e-5 rad"), so they are asserted to a factor
+// sqrt(10) either way (half a decade), the claim such a figure makes.
+inline constexpr double kReferenceCaptureDrift_rad = 1e-5;
+inline constexpr double kStraightInterpolationDrift_rad = 6e-3;
+inline constexpr double kOrderOfMagnitude = 3.1622776601683795;  // sqrt(10)
 
 }  // namespace srw::documented
