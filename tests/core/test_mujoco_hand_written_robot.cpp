@@ -7,11 +7,15 @@
 // point, a static moment) would appear on both sides and pass; here the two
 // sides share nothing but the digest. Compared at seeded random states: the
 // mass matrix, Q_N, every body's pose and centre of mass, and the tools'
-// poses; the entry-by-entry scales are those of test_mujoco_crosscheck.
+// poses; the entry-by-entry scales are those of test_mujoco_crosscheck. The
+// same comparison is made on what srmodel prints for seeded random state
+// files, the user's way in.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -21,6 +25,8 @@
 #include "tests/support/mujoco_robot.hpp"
 #include "tests/support/random_state.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/run_command.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -130,6 +136,72 @@ TEST(HandWrittenReferenceRobot, NonlinearEffectsMatchMujocosBiasForces) {
     const VecX ours = nonlinearEffects(model, data, q, u);
     ASSERT_GT(theirs.norm(), 0.0);
     EXPECT_LT(testing::worstScaledForceError(ours, theirs, byHand().massMatrix()), kTolerance);
+  }
+}
+
+std::string numbers(const VecX& values) {
+  std::string out = "[";
+  char buffer[32];
+  for (int i = 0; i < values.size(); ++i) {
+    std::snprintf(buffer, sizeof buffer, "%s%.17g", i ? ", " : "", values[i]);
+    out += buffer;
+  }
+  return out + "]";
+}
+
+// A state file (srw-state/1, radians) for q and u of the reference robot.
+std::string stateFile(const Model& model, const VecX& q, const VecX& u) {
+  std::string text = "format: srw-state/1\nbase:\n";
+  text += "  position: " + numbers(q.head<3>()) + "\n";
+  text += "  attitude_quaternion: " + numbers(q.segment<4>(3)) + "\n";
+  text += "  velocity: " + numbers(u.head<3>()) + "\n";
+  text += "  angular_velocity: " + numbers(u.segment<3>(3)) + "\n";
+  text += "joints:\n  unit: rad\n  positions:\n";
+  for (const Arm& arm : model.arms) text += "    - " + numbers(q.segment(7 + arm.first_joint, 7)) + "\n";
+  text += "  rates:\n";
+  for (const Arm& arm : model.arms) text += "    - " + numbers(u.segment(6 + arm.first_joint, 7)) + "\n";
+  return text;
+}
+
+MatX matrixFromJson(const nlohmann::json& rows) {
+  MatX M(rows.size(), rows.at(0).size());
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    for (std::size_t c = 0; c < rows[r].size(); ++c) M(r, c) = rows[r][c].get<double>();
+  return M;
+}
+
+TEST(HandWrittenReferenceRobot, SrmodelsPrintedStateMatchesAtRandomStates) {
+  const std::string srmodel = SRW_APPS_DIR "/srmodel";
+  ASSERT_TRUE(std::ifstream(srmodel).good()) << srmodel << " is not built";
+  const Model& model = testing::referenceRobot();
+  const mjModel* m = byHand().m();
+  mjData* d = byHand().d();
+  const testing::TemporaryDirectory directory("srw_hand_written");
+  std::mt19937 rng(1604);
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE("state " + std::to_string(trial));
+    const VecX q = testing::randomConfiguration(model, rng);
+    const VecX u = testing::randomSpeeds(model, rng);
+    const std::string state = directory.write("state.yaml", stateFile(model, q, u));
+    const testing::CommandResult result =
+        testing::runCommand(srmodel, {SRW_DATA_DIR "/robots/he2013.yaml", "--state", state}, directory.path());
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json printed = nlohmann::json::parse(result.out);
+    byHand().setState(q, u, VecX::Zero(model.nv));
+    mj_forward(m, d);
+    const MatX M = byHand().massMatrix();
+    EXPECT_LT(testing::worstScaledMatrixError(matrixFromJson(printed["M"]), M), kTolerance);
+    VecX Q_N(model.nv);
+    for (int i = 0; i < model.nv; ++i) Q_N[i] = printed["Q_N"].at(i).get<double>();
+    EXPECT_LT(testing::worstScaledForceError(Q_N, byHand().vector(d->qfrc_bias), M), kTolerance);
+    for (int a = 0; a < 3; ++a) {
+      const int site = byHand().id(mjOBJ_SITE, "a" + std::to_string(a + 1) + "_tool");
+      const nlohmann::json& tool = printed["tools"].at(a);
+      const Vec3 p(tool["position"][0].get<double>(), tool["position"][1].get<double>(), tool["position"][2].get<double>());
+      EXPECT_LT((p - position(d->site_xpos + 3 * site)).norm(), kTolerance) << "arm " << a + 1;
+      EXPECT_LT((matrixFromJson(tool["rotation"]) - rotation(d->site_xmat + 9 * site)).norm(), kTolerance)
+          << "arm " << a + 1;
+    }
   }
 }
 
