@@ -54,6 +54,12 @@ namespace srw {
 namespace {
 
 using testing::MujocoRobot;
+using testing::position;
+using testing::relative;
+using testing::rotation;
+using testing::worstScaledAccelerationError;
+using testing::worstScaledForceError;
+using testing::worstScaledMatrixError;
 
 constexpr double kTolerance = 1e-9;
 constexpr int kStates = 20;
@@ -64,44 +70,6 @@ std::string mjcfName(const std::string& name) {
   for (char& c : out)
     if (c == '/') c = '_';
   return out;
-}
-
-Vec3 position(const mjtNum* p) { return Vec3(p[0], p[1], p[2]); }
-Mat3 rotation(const mjtNum* row_major) {
-  Mat3 R;
-  R << row_major[0], row_major[1], row_major[2], row_major[3], row_major[4], row_major[5], row_major[6],
-      row_major[7], row_major[8];
-  return R;
-}
-
-double relative(const MatX& ours, const MatX& theirs) { return (ours - theirs).norm() / theirs.norm(); }
-
-// max_ij |dM_ij| / sqrt(M_ii M_jj)
-double worstScaledMatrixError(const MatX& ours, const MatX& theirs) {
-  double worst = 0.0;
-  for (int i = 0; i < theirs.rows(); ++i)
-    for (int j = 0; j < theirs.cols(); ++j)
-      worst = std::max(worst, std::abs(ours(i, j) - theirs(i, j)) / std::sqrt(theirs(i, i) * theirs(j, j)));
-  return worst;
-}
-
-// max_i |dQ_i| / (sqrt(M_ii) |Q|_{M^-1}) for a generalised force Q.
-double worstScaledForceError(const VecX& ours, const VecX& theirs, const MatX& M) {
-  const double norm = std::sqrt(theirs.dot(M.llt().solve(theirs)));
-  double worst = 0.0;
-  for (int i = 0; i < theirs.size(); ++i)
-    worst = std::max(worst, std::abs(ours[i] - theirs[i]) / (std::sqrt(M(i, i)) * norm));
-  return worst;
-}
-
-// max_i |da_i| / (sqrt((M^-1)_ii) |a|_M) for an acceleration a.
-double worstScaledAccelerationError(const VecX& ours, const VecX& theirs, const MatX& M) {
-  const MatX M_inverse = M.llt().solve(MatX::Identity(M.rows(), M.cols()));
-  const double norm = std::sqrt(theirs.dot(M * theirs));
-  double worst = 0.0;
-  for (int i = 0; i < theirs.size(); ++i)
-    worst = std::max(worst, std::abs(ours[i] - theirs[i]) / (std::sqrt(M_inverse(i, i)) * norm));
-  return worst;
 }
 
 // Generalised forces of the size the robot sees: base force and torque up

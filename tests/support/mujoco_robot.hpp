@@ -1,9 +1,13 @@
 #pragma once
 // MuJoCo (2.2.2, Debian's libmujoco-dev) for cross-check tests: a compiled
-// model and its data. Only test_mujoco_*.cpp include this.
+// model and its data, and the entry-by-entry error measures the cross-checks
+// compare with (derived in tests/core/test_mujoco_crosscheck.cpp). Only
+// test_mujoco_*.cpp include this: MuJoCo is a cross-check dependency.
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -95,5 +99,43 @@ class MujocoRobot {
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
 };
+
+inline Vec3 position(const mjtNum* p) { return Vec3(p[0], p[1], p[2]); }
+inline Mat3 rotation(const mjtNum* row_major) {
+  Mat3 R;
+  R << row_major[0], row_major[1], row_major[2], row_major[3], row_major[4], row_major[5], row_major[6],
+      row_major[7], row_major[8];
+  return R;
+}
+
+inline double relative(const MatX& ours, const MatX& theirs) { return (ours - theirs).norm() / theirs.norm(); }
+
+// max_ij |dM_ij| / sqrt(M_ii M_jj)
+inline double worstScaledMatrixError(const MatX& ours, const MatX& theirs) {
+  double worst = 0.0;
+  for (int i = 0; i < theirs.rows(); ++i)
+    for (int j = 0; j < theirs.cols(); ++j)
+      worst = std::max(worst, std::abs(ours(i, j) - theirs(i, j)) / std::sqrt(theirs(i, i) * theirs(j, j)));
+  return worst;
+}
+
+// max_i |dQ_i| / (sqrt(M_ii) |Q|_{M^-1}) for a generalised force Q.
+inline double worstScaledForceError(const VecX& ours, const VecX& theirs, const MatX& M) {
+  const double norm = std::sqrt(theirs.dot(M.llt().solve(theirs)));
+  double worst = 0.0;
+  for (int i = 0; i < theirs.size(); ++i)
+    worst = std::max(worst, std::abs(ours[i] - theirs[i]) / (std::sqrt(M(i, i)) * norm));
+  return worst;
+}
+
+// max_i |da_i| / (sqrt((M^-1)_ii) |a|_M) for an acceleration a.
+inline double worstScaledAccelerationError(const VecX& ours, const VecX& theirs, const MatX& M) {
+  const MatX M_inverse = M.llt().solve(MatX::Identity(M.rows(), M.cols()));
+  const double norm = std::sqrt(theirs.dot(M * theirs));
+  double worst = 0.0;
+  for (int i = 0; i < theirs.size(); ++i)
+    worst = std::max(worst, std::abs(ours[i] - theirs[i]) / (std::sqrt(M_inverse(i, i)) * norm));
+  return worst;
+}
 
 }  // namespace srw::testing
