@@ -4,6 +4,8 @@ add_library(srw_core
   model.cpp
   kinematics.cpp
   dynamics.cpp
+  free_body.cpp
+  closed_chain.cpp
   rotation.cpp
   integrators.cpp
   free_floating.cpp
