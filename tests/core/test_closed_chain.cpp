@@ -18,72 +18,18 @@
 #include "core/dynamics.hpp"
 #include "core/integrators.hpp"
 #include "core/kinematics.hpp"
+#include "tests/support/grasped_target.hpp"
 #include "tests/support/random_state.hpp"
 #include "tests/support/reference_robot.hpp"
 
 namespace srw {
 namespace {
 
+using testing::asymmetricTarget;
+using testing::consistentSpeeds;
+using testing::graspAt;
+using testing::Grasped;
 using testing::referenceRobot;
-
-// A target with three distinct moments and an off-centre centre of mass, so
-// that no symmetry hides a frame or sign error.
-FreeBody asymmetricTarget() {
-  FreeBody body;
-  body.mass = 800.0;
-  body.p_TCm = Vec3(0.05, -0.03, 0.08);
-  const Mat3 R = Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  body.I_Cm_T = R * Vec3(110.0, 140.0, 175.0).asDiagonal() * R.transpose();
-  return body;
-}
-
-Eigen::Isometry3d randomPose(std::mt19937& rng, double reach) {
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized().toRotationMatrix();
-  X.translation() = reach * Vec3(unit(rng), unit(rng), unit(rng));
-  return X;
-}
-
-// A consistent grasped state: random robot configuration and target pose;
-// each welded arm's grasp frame is put where its tool is (so e(q) = 0).
-struct Grasped {
-  std::vector<GraspWeld> welds;
-  VecX q;
-};
-
-Grasped graspAt(const Model& robot, const FreeBody& target, const std::vector<int>& arms, std::mt19937& rng) {
-  Grasped out;
-  out.q = VecX::Zero(robot.nq + 7);
-  out.q.head(robot.nq) = testing::randomConfiguration(robot, rng);
-  FreeBodyState state;
-  const Eigen::Isometry3d X_IT = randomPose(rng, 2.0);
-  state.R_IT = X_IT.linear();
-  state.p_ICm = X_IT * target.p_TCm;
-  Data data(robot);
-  forwardKinematics(robot, data, out.q.head(robot.nq));
-  for (int arm : arms) out.welds.push_back({arm, X_IT.inverse() * toolPose(robot, data, arm)});
-  const ClosedChainModel model(robot, target, out.welds);
-  VecX u = VecX::Zero(model.nv);
-  setTargetState(model, state, out.q, u);
-  return out;
-}
-
-// Speeds that satisfy the welds: random speeds projected onto null(J) with
-// a dense SVD (not the library's M-weighted projection).
-VecX consistentSpeeds(const ClosedChainModel& model, const VecX& q, std::mt19937& rng) {
-  ClosedChainData data(model);
-  VecX u(model.nv);
-  u.head(model.robot.nv) = testing::randomSpeeds(model.robot, rng, 0.1, 0.3);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int i = 0; i < 6; ++i) u[model.robot.nv + i] = 0.1 * unit(rng);
-  weldKinematics(model, data, q, u);
-  const Eigen::JacobiSVD<MatX> svd(data.J, Eigen::ComputeFullV);
-  const int rank = static_cast<int>(svd.rank());
-  const MatX Z = svd.matrixV().rightCols(model.nv - rank);
-  return Z * (Z.transpose() * u);
-}
 
 VecX randomJointTorques(const Model& robot, int nv, std::mt19937& rng, double size) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
