@@ -10,6 +10,8 @@ add_library(srw_control
   simulation.cpp
   scenario.cpp
   execution_report.cpp
+  cooperative_detumble.cpp
+  capture_detumble.cpp
 )
 target_include_directories(srw_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(srw_control PUBLIC srw_core PRIVATE nlohmann_json::nlohmann_json srw_warnings)
