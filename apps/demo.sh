@@ -35,6 +35,10 @@ echo "-- the executed motion (base moving as simulated), checked continuously at
   --target data/targets/capture_reference.yaml --margin 0.02
 
 echo
+echo "== after the grasp: the reference cube tumbling at 3.5 deg/s, captured by three arms and detumbled"
+"$bin/srexec" data/scenarios/capture_detumble.yaml --output "$out/capture_detumble"
+
+echo
 echo "== arm-arm clearance of the paper's initial posture, reference target present"
 "$bin/srclear" data/robots/he2013.yaml --state data/states/paper_initial.yaml --target data/targets/reference.yaml
 

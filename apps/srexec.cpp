@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include "apps/support/app_main.hpp"
+#include "apps/srexec_capture.hpp"
 #include "apps/support/gnuplot.hpp"
+#include "control/capture_scenario.hpp"
 #include "control/execution_report.hpp"
 #include "control/scenario.hpp"
 #include "control/simulation.hpp"
@@ -52,6 +54,14 @@ std::string readText(const std::string& path) {
 }
 
 int execute(const std::string& scenario_file, const std::string& output_dir, bool quiet) {
+  if (scenarioFormat(scenario_file) == "srw-capture-scenario/1") {
+    const CaptureScenario peek = loadCaptureScenarioFile(scenario_file).scenario;
+    Progress progress(!quiet, peek.drift_duration + peek.settings.duration);
+    const int code = apps::executeCaptureScenario(scenario_file, output_dir, quiet,
+                                                  [&progress](double t) { progress.update(t); });
+    progress.finish();
+    return code;
+  }
   const LoadedScenario loaded = loadScenarioFile(scenario_file);
   const Model& model = loaded.model;
   const Scenario& scenario = loaded.scenario;
@@ -115,7 +125,8 @@ int main(int argc, char** argv) {
       "failure; outputs still written), 2 bad input, 3 internal error."};
   std::string scenario_file, output_dir;
   bool quiet = false;
-  app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1)")->required();
+  app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1 or srw-capture-scenario/1)")
+      ->required();
   app.add_option("--output,-o", output_dir, "output directory (replaced when the run is complete)")->required();
   app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
   if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;

@@ -46,7 +46,7 @@ Target readTargetGeometry(const YamlField& root) {
 Target loadTargetFile(const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
   // mass, com, inertia, handles: the capture extension (planning/), read there.
-  root.allowOnly({"format", "name", "pose", "box", "mass", "com", "inertia", "handles"});
+  root.allowOnly({"format", "name", "pose", "box", "mass", "com", "inertia", "handles", "twist"});
   const YamlField format = root["format"];
   if (format.string() != "srw-target/1")
     format.fail("unsupported format '" + format.string() + "' (expected srw-target/1)");

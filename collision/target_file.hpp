@@ -15,11 +15,11 @@
 ///
 /// Unknown keys are rejected (InputError naming the file and the field).
 /// The planner (issue #5, planning/capture_target.hpp) extends the format
-/// with the top-level keys `mass`, `com`, `inertia` and `handles` (mass
-/// properties, one grasp handle per arm); loadTargetFile accepts them without
-/// reading them, so that `srclear` takes a capture target file as it is, and
-/// planning's loader validates them. Any other key (e.g. a future `twist`)
-/// must be added here too.
+/// with the top-level keys `mass`, `com`, `inertia`, `handles` and `twist`
+/// (mass properties, one grasp handle per arm, the initial motion);
+/// loadTargetFile accepts them without reading them, so that `srclear` takes
+/// a capture target file as it is, and planning's loader validates them. Any
+/// other key must be added here too.
 #include <string>
 
 #include "collision/collision_model.hpp"

@@ -12,6 +12,7 @@ add_library(srw_control
   execution_report.cpp
   cooperative_detumble.cpp
   capture_detumble.cpp
+  capture_scenario.cpp
 )
 target_include_directories(srw_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(srw_control PUBLIC srw_core PRIVATE nlohmann_json::nlohmann_json srw_warnings)

@@ -63,7 +63,7 @@ Vec3 CaptureTarget::approachDirection(const Handle& handle) const {
 
 CaptureTarget loadCaptureTarget(const Model& model, const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
-  root.allowOnly({"format", "name", "pose", "box", "mass", "com", "inertia", "handles"});
+  root.allowOnly({"format", "name", "pose", "box", "mass", "com", "inertia", "handles", "twist"});
   const YamlField format = root["format"];
   if (format.string() != "srw-target/1")
     format.fail("unsupported format '" + format.string() + "' (expected srw-target/1)");
@@ -73,6 +73,16 @@ CaptureTarget loadCaptureTarget(const Model& model, const std::string& file_name
   target.mass = root["mass"].positiveNumber();
   if (auto com = root.optional("com")) target.p_TCm = com->vec3();
   target.I_Cm_T = readInertia(root["inertia"], target.mass, target.p_TCm);
+
+  if (auto twist = root.optional("twist")) {
+    // Numbers are finite by YamlField; the angular rate comes in one unit.
+    if (!twist->node().IsMap()) twist->fail("must be a map {linear: [m/s], angular: [rad/s] | angular_deg: [deg/s]}");
+    twist->allowOnly({"linear", "angular", "angular_deg"});
+    if (auto linear = twist->optional("linear")) target.v_ICm = linear->vec3();
+    if (twist->has("angular") && twist->has("angular_deg")) twist->fail("give angular or angular_deg, not both");
+    if (auto angular = twist->optional("angular")) target.w_IT_I = angular->vec3();
+    if (auto angular = twist->optional("angular_deg")) target.w_IT_I = angular->vec3() * (M_PI / 180.0);
+  }
 
   const YamlField handles = root["handles"];
   if (handles.size() == 0) handles.fail("at least one handle is needed");

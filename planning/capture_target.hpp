@@ -28,8 +28,11 @@
 /// inertia physical (core's centralInertia), approach non-zero, tool_x not
 /// parallel to the approach, standoff >= 0, the arm one of the robot's and
 /// at most one handle per arm. An arm without a handle keeps its start
-/// joints as its goal. `twist` (a tumbling target) is reserved for later and
-/// rejected for now.
+/// joints as its goal. Optional `twist: {linear: [m/s], angular: [rad/s] |
+/// angular_deg: [deg/s]}`: the target's motion at t = 0, velocity of its
+/// centre of mass and angular velocity, both in I (default at rest); the
+/// planner ignores it, srexec's capture scenarios move the target with it
+/// (control/capture_scenario.hpp).
 #include <string>
 #include <vector>
 
@@ -56,6 +59,8 @@ struct CaptureTarget {
   Vec3 p_TCm = Vec3::Zero();        ///< centre of mass in T [m]
   Mat3 I_Cm_T = Mat3::Zero();       ///< inertia about the centre of mass, T axes [kg m^2]
   std::vector<Handle> handles;
+  Vec3 v_ICm = Vec3::Zero();   ///< velocity of the centre of mass at t = 0, in I [m/s] (`twist`)
+  Vec3 w_IT_I = Vec3::Zero();  ///< angular velocity at t = 0, in I [rad/s] (`twist`)
 
   /// Handle of an arm; nullptr when the arm has none.
   const Handle* handleOfArm(int arm) const;

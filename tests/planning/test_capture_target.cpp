@@ -72,6 +72,7 @@ INSTANTIATE_TEST_SUITE_P(Files, BadTarget,
                                            BadFile{"bad_missing_mass.yaml", "mass"},
                                            BadFile{"bad_inertia.yaml", "inertia"},
                                            BadFile{"bad_unknown_key.yaml", "twist"},
+                                           BadFile{"bad_twist_not_finite.yaml", "twist.angular_deg"},
                                            BadFile{"bad_no_handles.yaml", "handles"}));
 
 }  // namespace

@@ -1,4 +1,4 @@
-# twist: not supported yet (an unknown key)
+# twist as a bare list: it must be a map {linear, angular | angular_deg}
 format: srw-target/1
 name: target
 pose: {position: [3.4, 0.0, 0.0], attitude_rpy_deg: [0, 0, 0]}

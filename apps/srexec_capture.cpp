@@ -1,0 +1,153 @@
+// srexec's capture scenarios (control/capture_scenario.hpp): the target
+// drifts, the grasps close, the arms detumble it. This file is glue: the
+// target file and the inverse kinematics come from planning, the run from
+// control, the files are written here.
+#include "apps/srexec_capture.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "apps/support/app_main.hpp"
+#include "apps/support/gnuplot.hpp"
+#include "control/capture_scenario.hpp"
+#include "core/dynamics.hpp"
+#include "core/kinematics.hpp"
+#include "core/output_file.hpp"
+#include "core/rotation.hpp"
+#include "planning/capture_target.hpp"
+#include "planning/inverse_kinematics.hpp"
+
+namespace srw::apps {
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+int executeCaptureScenario(const std::string& scenario_file, const std::string& output_dir, bool quiet,
+                           const std::function<void(double)>& progress) {
+  const LoadedCaptureScenario loaded = loadCaptureScenarioFile(scenario_file);
+  const Model& model = loaded.model;
+  const CaptureScenario& scenario = loaded.scenario;
+  const CaptureTarget target = loadCaptureTarget(model, scenario.target_file);
+  FreeBody body;
+  body.mass = target.mass;
+  body.p_TCm = target.p_TCm;
+  body.I_Cm_T = target.I_Cm_T;
+  FreeBodyState start;
+  start.R_IT = target.geometry.X_IT.linear();
+  start.p_ICm = target.geometry.X_IT * target.p_TCm;
+  start.v_ICm = target.v_ICm;
+  start.w_IT_T = start.R_IT.transpose() * target.w_IT_I;
+
+  // Drift: the target's free motion (exact), the robot waiting at rest.
+  const RobotState& robot_start = scenario.initial_state;
+  Data data(model);
+  const Momentum robot_momentum = momentum(model, data, robot_start.q, robot_start.u);
+  forwardKinematics(model, data, robot_start.q);
+  const Vec3 base_rpy = rollPitchYawFromRotation(data.R_IL[0]);
+  std::vector<DetumbleSample> drift;
+  const double interval = scenario.settings.output_interval;
+  for (int k = 0; k * interval < scenario.drift_duration - 1e-12; ++k) {
+    const FreeBodyState state = torqueFreeMotion(body, start, k * interval).state;
+    DetumbleSample sample;
+    sample.time = k * interval;
+    sample.target_rate = sample.relative_rate = state.w_IT_T.norm();
+    sample.relative_speed = state.v_ICm.norm();
+    sample.target_rpy = rollPitchYawFromRotation(state.R_IT);
+    sample.base_rpy = base_rpy;
+    const double mass = model.total_mass + body.mass;
+    const Vec3 com = (model.total_mass * robot_momentum.com + body.mass * state.p_ICm) / mass;
+    sample.linear_momentum = robot_momentum.linear + body.mass * state.v_ICm;
+    sample.angular_momentum = robot_momentum.angular_about_com + angularMomentum(body, state) +
+                              (state.p_ICm - com).cross(body.mass * state.v_ICm);
+    sample.kinetic_energy = kineticEnergy(body, state);
+    drift.push_back(sample);
+  }
+  const FreeBodyState at_capture = torqueFreeMotion(body, start, scenario.drift_duration).state;
+
+  // The arms wait at the grasp frames the handles reach at the capture
+  // (inverse kinematics, base held), instead of a simulated approach.
+  std::vector<GraspWeld> welds;
+  VecX q_robot = robot_start.q;
+  JointBounds bounds;
+  bounds.lower = VecX::Constant(model.nj, -2.0 * M_PI);
+  bounds.upper = VecX::Constant(model.nj, 2.0 * M_PI);
+  for (const Handle& handle : target.handles) {
+    Eigen::Isometry3d X_TG = Eigen::Isometry3d::Identity();
+    X_TG.linear() = handle.R_TG;
+    X_TG.translation() = handle.p_TG;
+    const Eigen::Isometry3d X_IG = at_capture.framePose(body) * X_TG;
+    IkResult ik = solveArmIk(model, data, handle.arm, X_IG, q_robot, bounds);
+    if (!ik.converged) {  // from the straight arm instead
+      VecX straight = q_robot;
+      const Arm& arm = model.arms[handle.arm];
+      straight.segment(7 + arm.first_joint, arm.bodies.size()).setZero();
+      ik = solveArmIk(model, data, handle.arm, X_IG, straight, bounds);
+    }
+    if (!ik.converged) {
+      std::fprintf(stderr, "srexec: %s: arm %s cannot reach its handle at the capture (%.3g m, %.3g rad off)\n",
+                   scenario.name.c_str(), handle.arm_name.c_str(), ik.position_error, ik.angle_error);
+      return kExitOutcome;
+    }
+    q_robot.segment(7, model.nj) = ik.joints;
+    welds.push_back({handle.arm, X_TG});
+  }
+  const ClosedChainModel closed(model, body, welds);
+  VecX q = VecX::Zero(closed.nq), u = VecX::Zero(closed.nv);
+  q.head(model.nq) = q_robot;
+  u.head(model.nv) = robot_start.u;
+  setTargetState(closed, at_capture, q, u);
+
+  const CaptureDetumbleResult result = captureAndDetumble(
+      closed, q, u, scenario.settings, [&](double t) {
+        if (progress) progress(scenario.drift_duration + t);
+      });
+
+  const int n = static_cast<int>(welds.size());
+  StagedDirectory out(output_dir);
+  writeFileAtomically(out.file("history.csv"), captureHistoryCsv(drift, result, scenario.drift_duration, n));
+  writeFileAtomically(out.file("summary.json"), captureSummaryJson(scenario, result, n));
+  writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
+  std::string error = "nothing to plot (fewer than two recorded instants)";
+  const bool plotted = drift.size() + result.history.size() >= 2 &&
+                       runGnuplot(capturePlotScript(out.path(), "history.csv", n), error);
+  out.commit();
+
+  if (!quiet) {
+    std::printf("srexec: %s: %s", scenario.name.c_str(), statusName(result.status));
+    if (result.detumble_time >= 0.0) std::printf(" %.2f s after the capture", result.detumble_time);
+    std::printf(" (%.1f s simulated, real-time factor %.1f)\n", scenario.settings.duration, result.real_time_factor);
+    if (!result.message.empty()) std::printf("srexec: %s\n", result.message.c_str());
+    std::printf("srexec: capture at t = %.2f s: target rate %.3f deg/s, closing speed up to %.3f m/s, energy lost "
+                "%.4g J, momentum change %.1e kg m/s, %.1e kg m^2/s\n",
+                scenario.drift_duration, at_capture.w_IT_T.norm() * 180.0 / M_PI,
+                result.capture.closing_speed.empty()
+                    ? 0.0
+                    : *std::max_element(result.capture.closing_speed.begin(), result.capture.closing_speed.end()),
+                result.capture.energy_lost, result.capture.linear_momentum_change,
+                result.capture.angular_momentum_change);
+    std::printf("srexec: final target rate %.2e rad/s (tolerance %.0e), base attitude error %.2e rad (%.0e); "
+                "peak torque joints %.2f N m, base %.2f N m, limits %s; peak grasp force %.2f N, internal %.3f N\n",
+                result.final_target_rate, scenario.settings.rate_tolerance, result.final_attitude_error,
+                scenario.settings.attitude_tolerance, result.peak_joint_torque, result.peak_base_torque,
+                result.limits_respected ? "respected" : "EXCEEDED", result.peak_grasp_force,
+                result.peak_internal_force);
+    std::printf("srexec: loop drift %.1e m, %.1e rad; momentum drift linear %.1e kg m/s, angular balance %.1e "
+                "kg m^2/s\n",
+                result.max_position_drift, result.max_rotation_drift, result.linear_momentum_drift,
+                result.angular_momentum_drift);
+    std::printf("srexec: results in %s/ (history.csv, summary.json%s)\n", output_dir.c_str(),
+                plotted ? ", plots *.png" : "");
+  }
+  if (!plotted) std::fprintf(stderr, "srexec: no plots: %s\n", error.c_str());
+  return result.status == CaptureDetumbleResult::Status::Detumbled ? kExitOk : kExitOutcome;
+}
+
+}  // namespace srw::apps

@@ -1,0 +1,224 @@
+#include "control/capture_scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/robot_file.hpp"
+#include "core/yaml_field.hpp"
+
+namespace srw {
+namespace {
+
+std::string resolvePath(const std::string& scenario_file, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(scenario_file).parent_path() / p).lexically_normal().string();
+}
+
+std::string existingFile(const std::string& scenario_file, const YamlField& field) {
+  const std::string path = resolvePath(scenario_file, field.string());
+  if (!std::filesystem::exists(path)) field.fail("file '" + path + "' does not exist");
+  return path;
+}
+
+constexpr double kDegree = M_PI / 180.0;
+
+}  // namespace
+
+std::string scenarioFormat(const std::string& file_name) {
+  const YamlField root = loadYamlFile(file_name);
+  if (!root.node().IsMap() || !root.has("format")) return "";
+  return root["format"].string();
+}
+
+LoadedCaptureScenario loadCaptureScenarioFile(const std::string& file_name) {
+  const YamlField root = loadYamlFile(file_name);
+  root.allowOnly({"format", "name", "description", "robot", "target", "initial_state", "phases"});
+  const YamlField format = root["format"];
+  if (format.string() != "srw-capture-scenario/1")
+    format.fail("unsupported format '" + format.string() + "' (expected srw-capture-scenario/1)");
+  CaptureScenario scenario;
+  scenario.source = file_name;
+  scenario.name = root.has("name") ? root["name"].string() : std::filesystem::path(file_name).stem().string();
+  scenario.robot_file = existingFile(file_name, root["robot"]);
+  scenario.target_file = existingFile(file_name, root["target"]);
+  Model model = loadRobotFile(scenario.robot_file);
+  scenario.initial_state = readRobotState(model, root["initial_state"]);
+  if (scenario.initial_state.u.norm() != 0.0)
+    root["initial_state"].fail("the robot must start at rest (it waits at the grasp for the capture)");
+
+  const YamlField phases = root["phases"];
+  phases.allowOnly({"drift", "capture", "detumble"});
+  if (!phases.has("capture") || !phases.has("detumble"))
+    phases.fail("needs the phases capture and detumble (drift is optional), in that order of events");
+  if (auto drift = phases.optional("drift")) {
+    drift->allowOnly({"duration"});
+    scenario.drift_duration = (*drift)["duration"].nonNegativeNumber();
+  }
+  CaptureDetumbleSettings& s = scenario.settings;
+  const YamlField capture = phases["capture"];
+  capture.allowOnly({"position_tolerance", "rotation_tolerance_deg", "velocity_tolerance"});
+  if (auto f = capture.optional("position_tolerance")) s.capture_position_tolerance = f->positiveNumber();
+  if (auto f = capture.optional("rotation_tolerance_deg")) s.capture_rotation_tolerance = f->positiveNumber() * kDegree;
+  if (auto f = capture.optional("velocity_tolerance")) s.capture_velocity_tolerance = f->positiveNumber();
+
+  const YamlField detumble = phases["detumble"];
+  detumble.allowOnly({"duration", "period", "output_interval", "base_attitude_rpy_deg", "gains", "torque_limits",
+                      "tolerances"});
+  s.duration = detumble["duration"].positiveNumber();
+  if (auto f = detumble.optional("period")) s.period = f->positiveNumber();
+  if (auto f = detumble.optional("output_interval")) s.output_interval = f->positiveNumber();
+  if (s.output_interval < s.period) detumble["output_interval"].fail("must not be shorter than the period");
+  if (s.duration < s.period) detumble["duration"].fail("must be at least one period");
+  if (auto f = detumble.optional("base_attitude_rpy_deg")) s.rpy_setpoint = f->vec3() * kDegree;
+  if (auto gains = detumble.optional("gains")) {
+    gains->allowOnly({"k_linear", "k_angular", "K", "Lambda", "self_motion_damping", "squeeze_force"});
+    if (auto f = gains->optional("k_linear")) s.gains.k_linear = f->positiveNumber();
+    if (auto f = gains->optional("k_angular")) s.gains.k_angular = f->positiveNumber();
+    if (auto f = gains->optional("K")) s.gains.K.setConstant(f->positiveNumber());
+    if (auto f = gains->optional("Lambda")) s.gains.Lambda.setConstant(f->positiveNumber());
+    if (auto f = gains->optional("self_motion_damping")) s.gains.self_motion_damping = f->nonNegativeNumber();
+    if (auto f = gains->optional("squeeze_force")) s.gains.squeeze_force = f->nonNegativeNumber();
+  }
+  if (auto limits = detumble.optional("torque_limits")) {
+    limits->allowOnly({"base", "joints"});
+    if (auto f = limits->optional("base")) {
+      s.limits.base_torque = f->vec3();
+      for (int k = 0; k < 3; ++k)
+        if (!(s.limits.base_torque[k] > 0.0)) f->fail("base torque limits must be > 0");
+    }
+    if (auto f = limits->optional("joints")) s.limits.joint_torque = f->positiveNumber();
+  }
+  if (auto tolerances = detumble.optional("tolerances")) {
+    tolerances->allowOnly({"rate", "attitude"});
+    if (auto f = tolerances->optional("rate")) s.rate_tolerance = f->positiveNumber();
+    if (auto f = tolerances->optional("attitude")) s.attitude_tolerance = f->positiveNumber();
+  }
+  return {std::move(model), std::move(scenario)};
+}
+
+std::string captureHistoryCsv(const std::vector<DetumbleSample>& drift, const CaptureDetumbleResult& result,
+                              double drift_duration, int welds) {
+  std::ostringstream out;
+  out << "time,phase,target_rate,relative_rate,relative_speed,target_roll,target_pitch,target_yaw,base_roll,"
+         "base_pitch,base_yaw,base_torque_x,base_torque_y,base_torque_z,peak_joint_torque";
+  for (int i = 0; i < welds; ++i) out << ",grasp_force_" << i + 1;
+  for (int i = 0; i < welds; ++i) out << ",internal_force_" << i + 1;
+  out << ",position_drift,rotation_drift,linear_momentum_x,linear_momentum_y,linear_momentum_z,angular_momentum_x,"
+         "angular_momentum_y,angular_momentum_z,angular_balance_x,angular_balance_y,angular_balance_z,"
+         "kinetic_energy\n";
+  char number[40];
+  const auto put = [&](double value) {
+    std::snprintf(number, sizeof number, ",%.12g", value);
+    out << number;
+  };
+  const auto row = [&](const DetumbleSample& s, double offset, int phase) {
+    std::snprintf(number, sizeof number, "%.6f,%d", s.time + offset, phase);
+    out << number;
+    for (double v : {s.target_rate, s.relative_rate, s.relative_speed}) put(v);
+    for (int k = 0; k < 3; ++k) put(s.target_rpy[k]);
+    for (int k = 0; k < 3; ++k) put(s.base_rpy[k]);
+    for (int k = 0; k < 3; ++k) put(s.base_torque[k]);
+    put(s.peak_joint_torque);
+    for (int i = 0; i < welds; ++i) put(i < static_cast<int>(s.grasp_force.size()) ? s.grasp_force[i] : 0.0);
+    for (int i = 0; i < welds; ++i) put(i < static_cast<int>(s.internal_force.size()) ? s.internal_force[i] : 0.0);
+    put(s.position_drift);
+    put(s.rotation_drift);
+    for (int k = 0; k < 3; ++k) put(s.linear_momentum[k]);
+    for (int k = 0; k < 3; ++k) put(s.angular_momentum[k]);
+    for (int k = 0; k < 3; ++k) put(s.angular_balance[k]);
+    put(s.kinetic_energy);
+    out << "\n";
+  };
+  for (const DetumbleSample& s : drift) row(s, 0.0, 0);
+  for (const DetumbleSample& s : result.history) row(s, drift_duration, 2);
+  return out.str();
+}
+
+std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds) {
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["status"] = statusName(result.status);
+  j["message"] = result.message;
+  j["drift_duration_s"] = scenario.drift_duration;
+  nlohmann::json capture;
+  capture["time_s"] = scenario.drift_duration;
+  capture["energy_lost_J"] = result.capture.energy_lost;
+  capture["linear_momentum_change_kg_m_s"] = result.capture.linear_momentum_change;
+  capture["angular_momentum_change_kg_m2_s"] = result.capture.angular_momentum_change;
+  capture["impulse_force_N_s"] = result.capture.impulse_force;
+  capture["impulse_torque_N_m_s"] = result.capture.impulse_torque;
+  capture["position_gap_m"] = result.capture.position_gap;
+  capture["rotation_gap_rad"] = result.capture.rotation_gap;
+  capture["closing_speed_m_s"] = result.capture.closing_speed;
+  j["capture"] = capture;
+  nlohmann::json detumble;
+  detumble["detumbled"] = result.status == CaptureDetumbleResult::Status::Detumbled;
+  detumble["detumble_time_s"] = result.detumble_time;  // since the capture; -1: not reached
+  detumble["rate_tolerance_rad_s"] = scenario.settings.rate_tolerance;
+  detumble["attitude_tolerance_rad"] = scenario.settings.attitude_tolerance;
+  detumble["final_target_rate_rad_s"] = result.final_target_rate;
+  detumble["final_attitude_error_rad"] = result.final_attitude_error;
+  detumble["peak_joint_torque_N_m"] = result.peak_joint_torque;
+  detumble["peak_base_torque_N_m"] = result.peak_base_torque;
+  detumble["peak_grasp_force_N"] = result.peak_grasp_force;
+  detumble["peak_internal_force_N"] = result.peak_internal_force;
+  detumble["limits_respected"] = result.limits_respected;
+  detumble["saturated_fraction"] = result.saturated_fraction;
+  detumble["max_position_drift_m"] = result.max_position_drift;
+  detumble["max_rotation_drift_rad"] = result.max_rotation_drift;
+  detumble["linear_momentum_drift_kg_m_s"] = result.linear_momentum_drift;
+  detumble["angular_momentum_balance_kg_m2_s"] = result.angular_momentum_drift;
+  detumble["wall_time_s"] = result.wall_time;
+  detumble["real_time_factor"] = result.real_time_factor;
+  j["detumble"] = detumble;
+  j["welds"] = welds;
+  return j.dump(2) + "\n";
+}
+
+std::string capturePlotScript(const std::string& directory, const std::string& history, int welds) {
+  std::ostringstream s;
+  const std::string data = "'" + directory + "/" + history + "'";
+  s << "set terminal pngcairo size 1000,620 font 'sans,11' linewidth 1.5\n"
+       "set datafile separator ','\nset grid\nset key right top box opaque\nset xlabel 'time [s]'\n";
+  const auto plot = [&](const std::string& file, const std::string& title, const std::string& ylabel,
+                        const std::string& series, bool log) {
+    s << "set output '" << directory << "/" << file << "'\nset title '" << title << "'\nset ylabel '" << ylabel
+      << "'\n"
+      << (log ? "set logscale y\n" : "unset logscale y\n") << "plot " << series << "\n";
+  };
+  const auto column = [&](int c, const std::string& name) {
+    return data + " using 1:" + std::to_string(c) + " with lines title '" + name + "'";
+  };
+  plot("target_rate.png", "Target angular rate (absolute and relative to the base)", "rate [rad/s]",
+       column(3, "|w_T|") + ", " + column(4, "|w_T - w_B|"), true);
+  plot("target_attitude.png", "Target attitude (roll, pitch, yaw)", "angle [rad]",
+       column(6, "roll") + ", " + column(7, "pitch") + ", " + column(8, "yaw"), false);
+  plot("base_attitude.png", "Base attitude (roll, pitch, yaw)", "angle [rad]",
+       column(9, "roll") + ", " + column(10, "pitch") + ", " + column(11, "yaw"), false);
+  plot("base_torque.png", "Base torque (applied, base axes)", "torque [N m]",
+       column(12, "x") + ", " + column(13, "y") + ", " + column(14, "z"), false);
+  plot("joint_torque.png", "Largest applied joint torque", "torque [N m]", column(15, "max |tau|"), false);
+  std::string grasp, internal;
+  for (int i = 0; i < welds; ++i) {
+    grasp += (i ? ", " : "") + column(16 + i, "arm " + std::to_string(i + 1));
+    internal += (i ? ", " : "") + column(16 + welds + i, "arm " + std::to_string(i + 1));
+  }
+  if (welds > 0) {
+    plot("grasp_force.png", "Grasp force per arm (realised)", "force [N]", grasp, false);
+    plot("internal_force.png", "Internal (squeeze) force per arm", "force [N]", internal, false);
+  }
+  const int drift = 16 + 2 * welds;
+  plot("constraint_drift.png", "Loop-closure drift (after projection)", "error [m, rad]",
+       column(drift, "position [m]") + ", " + column(drift + 1, "rotation [rad]"), false);
+  plot("momentum_balance.png", "Angular momentum balance L(t) - L(0) - integral of base torque", "[kg m^2/s]",
+       column(drift + 8, "x") + ", " + column(drift + 9, "y") + ", " + column(drift + 10, "z"), false);
+  return s.str();
+}
+
+}  // namespace srw
