@@ -109,7 +109,17 @@ void schurComplement(const ClosedChainModel& model, ClosedChainData& data) {
     data.Minv_JT.col(c).segment<3>(t) = data.J.row(c).segment<3>(t).transpose() / model.target.mass;
     data.Minv_JT.col(c).segment<3>(t + 3) = I_inverse * data.J.row(c).segment<3>(t + 3).transpose();
   }
-  data.S.noalias() = data.J * data.Minv_JT;
+  // Weld i's rows of J touch only the base, arm i and the target: 19 of
+  // the 33 columns, so S is formed block row by block row.
+  for (std::size_t i = 0; i < model.welds.size(); ++i) {
+    const int row = 6 * static_cast<int>(i);
+    const Arm& arm = model.robot.arms[model.welds[i].arm];
+    const int first = 6 + arm.first_joint, n = static_cast<int>(arm.bodies.size());
+    auto S_rows = data.S.middleRows(row, 6);
+    S_rows.noalias() = data.J.block(row, 0, 6, 6) * data.Minv_JT.topRows(6);
+    S_rows.noalias() += data.J.block(row, first, 6, n) * data.Minv_JT.middleRows(first, n);
+    S_rows.noalias() += data.J.block(row, t, 6, 6) * data.Minv_JT.middleRows(t, 6);
+  }
 }
 
 // Jacobi-scaled pivoted LDLT of S, regularised when its pivots say the rows

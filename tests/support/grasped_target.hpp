@@ -10,6 +10,7 @@
 #include "core/closed_chain.hpp"
 #include "core/kinematics.hpp"
 #include "tests/support/random_state.hpp"
+#include "tests/support/reference_robot.hpp"
 
 namespace srw::testing {
 
@@ -70,6 +71,49 @@ inline VecX consistentSpeeds(const ClosedChainModel& model, const VecX& q, std::
   const int rank = static_cast<int>(svd.rank());
   const MatX Z = svd.matrixV().rightCols(model.nv - rank);
   return Z * (Z.transpose() * u);
+}
+
+// The reference cube (Table 3) and a capture of it by the stowed reference
+// robot (for the detumble tests and benchmarks).
+inline FreeBody referenceCube() {
+  FreeBody body;
+  body.mass = 800.0;
+  body.I_Cm_T = (400.0 / 3.0) * Mat3::Identity();
+  return body;
+}
+
+// The stowed robot with the cube's centre at the tools' centroid and the
+// grasp frames where the tools are; the cube tumbles at `rate` about a
+// random axis and drifts slowly, the robot at rest: the tools meet their
+// handles with the handles' own velocity as the residual.
+struct CaptureCase {
+  std::vector<GraspWeld> welds;
+  VecX q, u;
+};
+
+inline CaptureCase captureCase(double rate, std::mt19937& rng) {
+  const Model& robot = testing::referenceRobot();
+  const RobotState& stowed = testing::stowedState();
+  Data data(robot);
+  forwardKinematics(robot, data, stowed.q);
+  Vec3 centroid = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) centroid += toolPose(robot, data, a).translation() / 3.0;
+  Eigen::Isometry3d X_IT = Eigen::Isometry3d::Identity();
+  X_IT.translation() = centroid + Vec3(0.6, 0.0, 0.0);
+  CaptureCase out;
+  for (int a = 0; a < 3; ++a) out.welds.push_back({a, X_IT.inverse() * toolPose(robot, data, a)});
+  const ClosedChainModel model(robot, referenceCube(), out.welds);
+  out.q = VecX::Zero(model.nq);
+  out.u = VecX::Zero(model.nv);
+  out.q.head(robot.nq) = stowed.q;
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  FreeBodyState target;
+  target.p_ICm = X_IT.translation();
+  target.R_IT = X_IT.linear();
+  target.w_IT_T = rate * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+  target.v_ICm = 0.005 * Vec3(gauss(rng), gauss(rng), gauss(rng));
+  setTargetState(model, target, out.q, out.u);
+  return out;
 }
 
 }  // namespace srw::testing
