@@ -203,6 +203,7 @@ ClosedChainData::ClosedChainData(const ClosedChainModel& model)
       bias(VecX::Zero(model.nc)),
       error(VecX::Zero(model.nc)),
       Minv_JT(MatX::Zero(model.nv, model.nc)),
+      Y(MatX::Zero(model.robot.nv, model.nc)),
       S(MatX::Zero(model.nc, model.nc)),
       lambda(VecX::Zero(model.nc)),
       u_dot(VecX::Zero(model.nv)),
@@ -265,12 +266,39 @@ const VecX& closedChainForwardDynamics(const ClosedChainModel& model, ClosedChai
     data.u_dot.segment<3>(t + 3) = model.target.I_Cm_T.ldlt().solve(Q.segment<3>(t + 3) - Q_N_target.tail<3>());
     if (model.nc == 0) return data.u_dot;
     weldKinematicsFromRobot(model, data, q, u);
-    schurComplement(model, data);
+    // S = J M^-1 J^T = Y^T D^-1 Y + J_t M_t^-1 J_t^T with Y = U^-1 J_r^T:
+    // Y's columns of weld i are zero outside the base and arm i, so the
+    // blocks of two welds meet only in the base rows.
+    const VecX& D_inverse = data.robot.D_inverse;
+    for (int c = 0; c < model.nc; ++c) {
+      data.Y.col(c) = data.J.row(c).head(nr).transpose();
+      solveUnitUpper(robot, data.robot, data.Y.col(c));
+    }
+    const MatX Y_base_scaled = D_inverse.head(6).asDiagonal() * data.Y.topRows(6);
+    data.S.noalias() = data.Y.topRows(6).transpose() * Y_base_scaled;
+    for (std::size_t i = 0; i < model.welds.size(); ++i) {
+      const Arm& arm = robot.arms[model.welds[i].arm];
+      const int first = 6 + arm.first_joint, n = static_cast<int>(arm.bodies.size()), c = 6 * static_cast<int>(i);
+      const auto Y_arm = data.Y.block(first, c, n, 6);
+      data.S.block(c, c, 6, 6).noalias() += Y_arm.transpose() * (D_inverse.segment(first, n).asDiagonal() * Y_arm);
+    }
+    const auto J_linear = data.J.middleCols(t, 3);
+    const auto J_angular = data.J.middleCols(t + 3, 3);
+    const Mat3 I_inverse = model.target.I_Cm_T.inverse();
+    data.S.noalias() += (J_linear * J_linear.transpose()) / model.target.mass;
+    data.S.noalias() += J_angular * (I_inverse * J_angular.transpose());
+
     VecX rhs = -(data.bias + data.J * data.u_dot);
     if (alpha != 0.0) rhs -= 2.0 * alpha * (data.J * u) + alpha * alpha * data.error;
     const SchurSolve solve(data.S, options.singular_tolerance);
     data.lambda = solve.solve(rhs);
-    data.u_dot.noalias() += data.Minv_JT * data.lambda;
+    // u_dot += M^-1 J^T lambda = U^-T D^-1 (Y lambda) for the robot.
+    VecX robot_step = data.Y * data.lambda;
+    robot_step.array() *= D_inverse.array();
+    solveUnitUpperTransposed(robot, data.robot, robot_step);
+    data.u_dot.head(nr) += robot_step;
+    data.u_dot.segment<3>(t) += J_linear.transpose() * data.lambda / model.target.mass;
+    data.u_dot.segment<3>(t + 3) += I_inverse * (J_angular.transpose() * data.lambda);
     data.status = solve.status();
     data.rank = solve.rank();
     data.smallest_pivot_ratio = solve.ratio();

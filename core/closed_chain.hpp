@@ -26,9 +26,12 @@
 ///  - RangeSpace (default): u_dot = u_free + M^-1 J^T lambda with u_free the
 ///    open tree's accelerations and lambda from the Schur complement
 ///    S = J M^-1 J^T (nc x nc, the operational-space inverse inertia of the
-///    welds). M^-1 J^T reuses the tree's sparse factor (dynamics.hpp), so the
-///    extra cost is nc sparse solves plus an nc x nc solve: with nc = 18
-///    much cheaper than the 51 x 51 KKT matrix, and it gives lambda directly.
+///    welds). It reuses the tree's sparse factor M = U D U^T (dynamics.hpp):
+///    S = Y^T D^-1 Y with Y = U^-1 J^T, whose columns for weld i stay zero
+///    outside the base and arm i, so the extra cost is nc half-solves that
+///    touch one arm each, the blocks of S, an nc x nc solve and one more
+///    half-solve for M^-1 J^T lambda: much cheaper than the 51 x 51 KKT
+///    matrix, and it gives lambda directly.
 ///  - NullSpace: a rank-revealing QR of J^T gives a basis Z of the motions
 ///    the welds allow (33 - rank columns, 15 for three regular grasps); the
 ///    reduced equations Z^T M Z nu_dot = Z^T (Q - Q_N - M u_p) with u_p the
@@ -108,7 +111,8 @@ struct ClosedChainData {
   MatX J;                 ///< constraint Jacobian, nc x nv
   VecX bias;              ///< J_dot u (nc), the constraints' velocity-product acceleration
   VecX error;             ///< e(q) (nc), see the file comment
-  MatX Minv_JT;           ///< M^-1 J^T, nv x nc
+  MatX Minv_JT;           ///< M^-1 J^T, nv x nc (projection and impulse; not forward dynamics)
+  MatX Y;                 ///< U^-1 J_robot^T, robot.nv x nc (RangeSpace forward dynamics)
   MatX S;                 ///< J M^-1 J^T, nc x nc
   VecX lambda;            ///< constraint force multipliers (nc)
   VecX u_dot;             ///< closed-chain accelerations (nv)

@@ -185,20 +185,25 @@ void factorMassMatrix(const Model& model, Data& data) {
   }
 }
 
-void solveMassMatrix(const Model& model, const Data& data, Eigen::Ref<VecX> b) {
+void solveUnitUpper(const Model& model, const Data& data, Eigen::Ref<VecX> b) {
   const int n = model.nv;
   const double* U = data.U.data();
-  const double* D_inverse = data.D_inverse.data();
   double* x = b.data();
   for (int k = n - 1; k >= 6; --k) {  // U y = b (unit diagonal), from the last index up
-    const double* Uk = U + k * n;
     const double xk = x[k];
+    if (xk == 0.0) continue;  // right-hand sides confined to one arm stay so
+    const double* Uk = U + k * n;
     for (int r = model.dof_chain_start[k]; r < k; ++r) x[r] -= xk * Uk[r];
     Eigen::Map<Vec6>(x) -= xk * Eigen::Map<const Vec6>(Uk);
   }
   for (int k = 5; k >= 0; --k)
     for (int r = 0; r < k; ++r) x[r] -= x[k] * U[k * n + r];
-  for (int k = 0; k < n; ++k) x[k] *= D_inverse[k];
+}
+
+void solveUnitUpperTransposed(const Model& model, const Data& data, Eigen::Ref<VecX> b) {
+  const int n = model.nv;
+  const double* U = data.U.data();
+  double* x = b.data();
   for (int k = 0; k < 6; ++k)  // U^T x = z, from the first index down
     for (int r = 0; r < k; ++r) x[k] -= U[k * n + r] * x[r];
   for (int k = 6; k < n; ++k) {
@@ -207,6 +212,12 @@ void solveMassMatrix(const Model& model, const Data& data, Eigen::Ref<VecX> b) {
     for (int r = model.dof_chain_start[k]; r < k; ++r) sum += Uk[r] * x[r];
     x[k] -= sum;
   }
+}
+
+void solveMassMatrix(const Model& model, const Data& data, Eigen::Ref<VecX> b) {
+  solveUnitUpper(model, data, b);
+  b.array() *= data.D_inverse.array();
+  solveUnitUpperTransposed(model, data, b);
 }
 
 const VecX& forwardDynamics(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u,

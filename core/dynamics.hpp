@@ -53,6 +53,14 @@ void factorMassMatrix(const Model& model, Data& data);
 /// Solves M x = b with the factor from factorMassMatrix; b is overwritten.
 void solveMassMatrix(const Model& model, const Data& data, Eigen::Ref<VecX> b);
 
+/// The two halves of that solve, M^-1 = U^-T D^-1 U^-1: b <- U^-1 b and
+/// b <- U^-T b. U^-1 keeps a right-hand side that is zero outside one arm
+/// and the base zero on the other arms (its updates run toward the root),
+/// which the closed-chain Schur complement J M^-1 J^T = Y^T D^-1 Y with
+/// Y = U^-1 J^T exploits (core/closed_chain.hpp).
+void solveUnitUpper(const Model& model, const Data& data, Eigen::Ref<VecX> b);
+void solveUnitUpperTransposed(const Model& model, const Data& data, Eigen::Ref<VecX> b);
+
 /// Kinetic energy 1/2 sum_k V_k . I_k V_k [J]. Runs forwardKinematics.
 double kineticEnergy(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& u);
 
