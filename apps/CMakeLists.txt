@@ -13,7 +13,9 @@ if(TARGET srw_collision AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/srclear.cpp)
   srw_add_app(srclear srw_collision)
 endif()
 if(TARGET srw_control AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/srexec.cpp)
-  srw_add_app(srexec srw_control srw_view srw_planning)  # view, planning: --view
+  srw_add_app(srexec srw_control srw_view srw_planning)  # view, planning: --view and capture scenarios
+  # Capture scenarios read capture target files and place the arms by IK.
+  target_sources(srexec PRIVATE srexec_capture.cpp)
 endif()
 if(TARGET srw_control AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/srtune.cpp)
   srw_add_app(srtune srw_tuning)
