@@ -13,6 +13,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 
+#include "core/input_bounds.hpp"
 #include "core/input_error.hpp"
 #include "core/kinematics.hpp"
 
@@ -50,6 +51,16 @@ Mat3 rotationFromZ(const Vec3& axis) {
 // frame (FCL's capsules and cylinders lie along their z axis, centred).
 void makeFclGeometry(GeometryObject& object) {
   const CollisionShape& s = object.shape;
+  // The loaders bound every size; this guards shapes built in code. FCL's GJK
+  // segfaults on a box of 1e200 m and throws "degenerate triangle" at 1e150:
+  // nothing beyond the workbench's limit reaches it.
+  // (A capsule's segment runs between two points each within kMaxBodyOffset.)
+  const double largest = std::max({s.radius, s.length, s.size.cwiseAbs().maxCoeff(),
+                                   (s.to - s.from).norm() * bounds::kMaxGeometrySize / (4 * bounds::kMaxBodyOffset)});
+  if (!(largest <= bounds::kMaxGeometrySize))
+    throw std::invalid_argument("shape of '" + object.name + "': a dimension of " + std::to_string(largest) +
+                                " m exceeds the limit of collision checking, " +
+                                std::to_string(bounds::kMaxGeometrySize) + " m (core/input_bounds.hpp)");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   switch (s.type) {
     case Type::Capsule: {

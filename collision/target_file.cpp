@@ -1,5 +1,6 @@
 #include "collision/target_file.hpp"
 
+#include "core/input_bounds.hpp"
 #include "core/rotation.hpp"
 
 namespace srw {
@@ -13,8 +14,8 @@ Mat3 readAttitude(const YamlField& pose) {
   if (auto quat = pose.optional("attitude_quaternion")) {
     const std::vector<double> v = quat->numbers(4);
     const Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
-    if (!(q.norm() > 1e-12)) quat->fail("quaternion [w, x, y, z] must be non-zero");
-    return q.normalized().toRotationMatrix();
+    if (!(q.coeffs().stableNorm() > 1e-12)) quat->fail("quaternion [w, x, y, z] must be non-zero");
+    return Eigen::Quaterniond(q.coeffs().stableNormalized()).toRotationMatrix();
   }
   if (auto rpy = pose.optional("attitude_rpy")) return rotationFromRollPitchYaw(rpy->vec3());
   if (auto rpy = pose.optional("attitude_rpy_deg")) return rotationFromRollPitchYaw(rpy->vec3() * kDegree);
@@ -32,14 +33,15 @@ Target readTargetGeometry(const YamlField& root) {
   }
   const YamlField pose = root["pose"];
   pose.allowOnly({"position", "attitude_quaternion", "attitude_rpy", "attitude_rpy_deg"});
-  target.X_IT.translation() = pose["position"].vec3();
+  target.X_IT.translation() = pose["position"].vec3Within(bounds::kMaxPosition, "m");
   target.X_IT.linear() = readAttitude(pose);
   const YamlField box = root["box"];
   box.allowOnly({"size", "center"});
   const YamlField size = box["size"];
   target.box_size = size.vec3();
   if (!(target.box_size.minCoeff() > 0.0)) size.fail("box edge lengths must be positive");
-  if (auto center = box.optional("center")) target.p_TBox = center->vec3();
+  for (int i = 0; i < 3; ++i) size.at(i).numberWithin(bounds::kMinGeometrySize, bounds::kMaxGeometrySize, "m");
+  if (auto center = box.optional("center")) target.p_TBox = center->vec3Within(bounds::kMaxBodyOffset, "m");
   return target;
 }
 

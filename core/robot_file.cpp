@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/input_bounds.hpp"
 #include "core/rotation.hpp"
 #include "core/yaml_field.hpp"
 
@@ -23,11 +24,12 @@ std::string formatMoments(const Vec3& m) {
 Mat3 readInertiaMatrix(const YamlField& inertia) {
   if (inertia.has("diagonal") == inertia.has("matrix"))
     inertia.fail("give exactly one of 'diagonal' [Ixx, Iyy, Izz] or 'matrix' (3 rows of 3)");
-  if (auto diagonal = inertia.optional("diagonal")) return diagonal->vec3().asDiagonal();
+  if (auto diagonal = inertia.optional("diagonal"))
+    return diagonal->vec3Within(bounds::kMaxInertia, "kg m^2").asDiagonal();
   const YamlField rows = inertia["matrix"];
   if (rows.size() != 3) rows.fail("expected 3 rows of 3 numbers");
   Mat3 I;
-  for (int r = 0; r < 3; ++r) I.row(r) = rows.at(r).vec3().transpose();
+  for (int r = 0; r < 3; ++r) I.row(r) = rows.at(r).vec3Within(bounds::kMaxInertia, "kg m^2").transpose();
   return I;
 }
 
@@ -46,10 +48,17 @@ Mat3 readOrientation(const YamlField& map, const std::string& what) {
     const YamlField field = map["quaternion"];
     const std::vector<double> v = field.numbers(4);
     Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
-    if (!(q.norm() > 1e-12)) field.fail("quaternion [w, x, y, z] must be non-zero");
-    return q.normalized().toRotationMatrix();
+    if (!(q.coeffs().stableNorm() > 1e-12)) field.fail("quaternion [w, x, y, z] must be non-zero");
+    return Eigen::Quaterniond(q.coeffs().stableNormalized()).toRotationMatrix();
   }
   return Mat3::Identity();
+}
+
+// A radius or length of a collision shape: positive, within the limits FCL
+// computes honestly (core/input_bounds.hpp).
+double geometrySize(const YamlField& field) {
+  field.positiveNumber();
+  return field.numberWithin(bounds::kMinGeometrySize, bounds::kMaxGeometrySize, "m");
 }
 
 std::vector<CollisionShape> readCollision(const YamlField& list) {
@@ -61,15 +70,15 @@ std::vector<CollisionShape> readCollision(const YamlField& list) {
     if (kind == "capsule") {
       item.allowOnly({"shape", "radius", "from", "to"});
       shape.type = CollisionShape::Type::Capsule;
-      shape.radius = item["radius"].positiveNumber();
-      shape.from = item["from"].vec3();
-      shape.to = item["to"].vec3();
+      shape.radius = geometrySize(item["radius"]);
+      shape.from = item["from"].vec3Within(bounds::kMaxBodyOffset, "m");
+      shape.to = item["to"].vec3Within(bounds::kMaxBodyOffset, "m");
     } else if (kind == "cylinder") {
       item.allowOnly({"shape", "radius", "length", "center", "axis"});
       shape.type = CollisionShape::Type::Cylinder;
-      shape.radius = item["radius"].positiveNumber();
-      shape.length = item["length"].positiveNumber();
-      shape.center = item.has("center") ? item["center"].vec3() : Vec3::Zero();
+      shape.radius = geometrySize(item["radius"]);
+      shape.length = geometrySize(item["length"]);
+      shape.center = item.has("center") ? item["center"].vec3Within(bounds::kMaxBodyOffset, "m") : Vec3::Zero();
       shape.axis = item.has("axis") ? readAxis(item["axis"], "cylinder axis") : Vec3::UnitZ();
     } else if (kind == "box") {
       item.allowOnly({"shape", "size", "center", "rpy_deg", "quaternion"});
@@ -77,13 +86,14 @@ std::vector<CollisionShape> readCollision(const YamlField& list) {
       const YamlField size = item["size"];
       shape.size = size.vec3();
       if (!(shape.size.minCoeff() > 0.0)) size.fail("box edge lengths must be positive");
-      shape.center = item.has("center") ? item["center"].vec3() : Vec3::Zero();
+      for (int k = 0; k < 3; ++k) size.at(k).numberWithin(bounds::kMinGeometrySize, bounds::kMaxGeometrySize, "m");
+      shape.center = item.has("center") ? item["center"].vec3Within(bounds::kMaxBodyOffset, "m") : Vec3::Zero();
       shape.R_BodyShape = readOrientation(item, "box");
     } else if (kind == "sphere") {
       item.allowOnly({"shape", "radius", "center"});
       shape.type = CollisionShape::Type::Sphere;
-      shape.radius = item["radius"].positiveNumber();
-      shape.center = item.has("center") ? item["center"].vec3() : Vec3::Zero();
+      shape.radius = geometrySize(item["radius"]);
+      shape.center = item.has("center") ? item["center"].vec3Within(bounds::kMaxBodyOffset, "m") : Vec3::Zero();
     } else {
       item["shape"].fail("unknown shape '" + kind + "' (expected capsule, cylinder, box or sphere)");
     }
@@ -117,9 +127,14 @@ JointLimits readLimits(const YamlField& map, JointLimits limits) {
 // Mass, centre of mass and central inertia of a body map (base or link).
 void readMassProperties(const YamlField& map, Body& body, bool default_about_origin) {
   body.mass = map["mass"].positiveNumber();
+  map["mass"].numberWithin(bounds::kMinMass, bounds::kMaxMass, "kg");
   if (map.has("com") == map.has("static_moment"))
     map.fail("give exactly one of 'com' (m) or 'static_moment' (kg m)");
-  body.p_LCm = map.has("com") ? map["com"].vec3() : Vec3(map["static_moment"].vec3() / body.mass);
+  body.p_LCm = map.has("com") ? map["com"].vec3Within(bounds::kMaxBodyOffset, "m")
+                              : Vec3(map["static_moment"].vec3Within(bounds::kMaxBodyOffset * bounds::kMaxMass, "kg m") / body.mass);
+  if (!map.has("com") && !(body.p_LCm.cwiseAbs().maxCoeff() <= bounds::kMaxBodyOffset))
+    map["static_moment"].fail("puts the centre of mass beyond the workbench's limit of " +
+                              std::to_string(bounds::kMaxBodyOffset) + " m (core/input_bounds.hpp)");
   const YamlField inertia = map["inertia"];
   inertia.allowOnly({"about", "diagonal", "matrix"});
   bool about_origin = default_about_origin;
@@ -144,7 +159,10 @@ Mat3 centralInertia(double mass, const Vec3& p_LCm, const Mat3& I, bool about_or
   const Mat3 shift = mass * (p_LCm.squaredNorm() * Mat3::Identity() - p_LCm * p_LCm.transpose());
   Mat3 central = about_origin ? Mat3(I - shift) : I;
   central = 0.5 * (central + central.transpose()).eval();
-  const Vec3 moments = Eigen::SelfAdjointEigenSolver<Mat3>(central).eigenvalues();
+  // Solved on the matrix scaled to unit size: Eigen's 3x3 solver squares
+  // entries, and 1e308 would overflow into NaN moments.
+  const double magnitude = std::max(central.cwiseAbs().maxCoeff(), 1e-300);
+  const Vec3 moments = magnitude * Eigen::SelfAdjointEigenSolver<Mat3>(central / magnitude).eigenvalues();
   const std::string where = about_origin ? " (about the centre of mass, from the given inertia about the origin)" : "";
   if (!(moments.minCoeff() > 0.0))
     throw InputError(file, field,
@@ -192,9 +210,9 @@ Model loadRobotFile(const std::string& file_name) {
     if (!arm_names.insert(arm.name).second) arm_field["name"].fail("duplicate arm name '" + arm.name + "'");
     const YamlField mount = arm_field["mount"];
     mount.allowOnly({"position", "rpy_deg", "quaternion"});
-    const Vec3 p_BMount = mount["position"].vec3();
+    const Vec3 p_BMount = mount["position"].vec3Within(bounds::kMaxBodyOffset, "m");
     const Mat3 R_BMount = readOrientation(mount, "mount");
-    arm.p_LTool = arm_field["tool_point"].vec3();
+    arm.p_LTool = arm_field["tool_point"].vec3Within(bounds::kMaxBodyOffset, "m");
     arm.first_joint = static_cast<int>(model.bodies.size()) - 1;
     JointLimits arm_limits;
     if (auto limits = arm_field.optional("joint_limits")) arm_limits = readLimits(*limits, arm_limits);
@@ -213,7 +231,7 @@ Model loadRobotFile(const std::string& file_name) {
       body.parent = j == 0 ? 0 : static_cast<int>(model.bodies.size()) - 1;
       const YamlField joint = link["joint"];
       joint.allowOnly({"offset", "axis", "limits"});
-      const Vec3 offset = joint["offset"].vec3();
+      const Vec3 offset = joint["offset"].vec3Within(bounds::kMaxBodyOffset, "m");
       body.p_PJ = j == 0 ? Vec3(p_BMount + R_BMount * offset) : offset;
       body.R_PJ = j == 0 ? R_BMount : Mat3::Identity();
       body.axis_L = readAxis(joint["axis"], "joint axis");

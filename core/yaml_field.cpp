@@ -1,6 +1,10 @@
 #include "core/yaml_field.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -47,10 +51,43 @@ double YamlField::number() const {
   try {
     value = node_.as<double>();
   } catch (const YAML::Exception&) {
+    char* end = nullptr;
+    errno = 0;
+    const double parsed = std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size() && errno == ERANGE && std::abs(parsed) > 1.0)
+      fail("'" + text + "' overflows a double (the largest is about 1.8e308)");
     fail("expected a number, got '" + text + "'");
   }
-  if (!std::isfinite(value)) fail("must be a finite number, got '" + text + "'");
+  if (!std::isfinite(value)) {
+    // `1e400` parses to inf: say that it overflowed, not that it was inf.
+    const bool spelled_special = text.find_first_of("nN") != std::string::npos || text.find("inf") != std::string::npos ||
+                                 text.find("Inf") != std::string::npos || text.find("INF") != std::string::npos;
+    if (!spelled_special) fail("'" + text + "' overflows a double (the largest is about 1.8e308)");
+    fail("must be a finite number, got '" + text + "'");
+  }
   return value;
+}
+
+namespace {
+std::string shortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+}  // namespace
+
+double YamlField::numberWithin(double min, double max, const char* unit) const {
+  const double value = number();
+  if (!(value >= min && value <= max))
+    fail("must be in [" + shortNumber(min) + ", " + shortNumber(max) + "] " + unit + ", got " + node_.Scalar() +
+         " (beyond the workbench's limits, core/input_bounds.hpp)");
+  return value;
+}
+
+Vec3 YamlField::vec3Within(double max_abs, const char* unit) const {
+  const Vec3 v = vec3();
+  for (int i = 0; i < 3; ++i) at(static_cast<std::size_t>(i)).numberWithin(-max_abs, max_abs, unit);
+  return v;
 }
 
 double YamlField::positiveNumber() const {
@@ -120,11 +157,16 @@ void YamlField::allowOnly(std::initializer_list<const char*> allowed) const {
 
 YamlField loadYamlFile(const std::string& file_name) {
   auto file = std::make_shared<const std::string>(file_name);
+  std::error_code error;
+  if (std::filesystem::is_directory(file_name, error))
+    throw InputError(file_name, "", "is a directory, not a file");
   std::ifstream stream(file_name);
   if (!stream) throw InputError(file_name, "", "cannot open the file");
   std::stringstream text;
   text << stream.rdbuf();
   try {
+    if (text.str().find_first_not_of(" \t\r\n") == std::string::npos)
+      throw InputError(file_name, "", "the file is empty (expected a YAML map at the top level)");
     YAML::Node root = YAML::Load(text.str());
     if (!root.IsMap()) throw InputError(file_name, "", "expected a YAML map at the top level");
     return YamlField(root, "", file);

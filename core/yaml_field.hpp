@@ -44,6 +44,11 @@ class YamlField {
   /// A sequence of finite numbers; with expected_size >= 0 its length is checked.
   std::vector<double> numbers(int expected_size = -1) const;
   Vec3 vec3() const;
+  /// A finite number in [min, max]; the message names the limits and
+  /// `unit` (see core/input_bounds.hpp for the workbench's limits).
+  double numberWithin(double min, double max, const char* unit) const;
+  /// Three numbers each with |v_i| <= max_abs.
+  Vec3 vec3Within(double max_abs, const char* unit) const;
   /// Throws on any key not in `allowed` (catches typos early).
   void allowOnly(std::initializer_list<const char*> allowed) const;
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/input_bounds.hpp"
 #include "core/robot_file.hpp"
 #include "core/yaml_field.hpp"
 
@@ -21,11 +22,11 @@ Mat3 readInertia(const YamlField& field, double mass, const Vec3& p_TCm) {
   if (field.has("diagonal") == field.has("matrix")) field.fail("give one of 'diagonal' or 'matrix'");
   Mat3 I = Mat3::Zero();
   if (auto diagonal = field.optional("diagonal")) {
-    I.diagonal() = diagonal->vec3();
+    I.diagonal() = diagonal->vec3Within(bounds::kMaxInertia, "kg m^2");
   } else {
     const YamlField matrix = field["matrix"];
     if (matrix.size() != 3) matrix.fail("expected 3 rows");
-    for (int r = 0; r < 3; ++r) I.row(r) = matrix.at(r).vec3().transpose();
+    for (int r = 0; r < 3; ++r) I.row(r) = matrix.at(r).vec3Within(bounds::kMaxInertia, "kg m^2").transpose();
   }
   return centralInertia(mass, p_TCm, I, about_origin, field.file(), field.path());
 }
@@ -70,8 +71,8 @@ CaptureTarget loadCaptureTarget(const Model& model, const std::string& file_name
 
   CaptureTarget target;
   target.geometry = readTargetGeometry(root);
-  target.mass = root["mass"].positiveNumber();
-  if (auto com = root.optional("com")) target.p_TCm = com->vec3();
+  target.mass = root["mass"].numberWithin(bounds::kMinMass, bounds::kMaxMass, "kg");
+  if (auto com = root.optional("com")) target.p_TCm = com->vec3Within(bounds::kMaxBodyOffset, "m");
   target.I_Cm_T = readInertia(root["inertia"], target.mass, target.p_TCm);
 
   const YamlField handles = root["handles"];
@@ -86,7 +87,7 @@ CaptureTarget loadCaptureTarget(const Model& model, const std::string& file_name
       if (model.arms[a].name == handle.arm_name) handle.arm = static_cast<int>(a);
     if (handle.arm < 0) arm.fail("no arm named '" + handle.arm_name + "' in the robot " + model.name);
     if (target.handleOfArm(handle.arm)) arm.fail("a second handle for arm '" + handle.arm_name + "'");
-    handle.p_TG = entry["point"].vec3();
+    handle.p_TG = entry["point"].vec3Within(bounds::kMaxBodyOffset, "m");
     handle.approach_T = unitVector(entry["approach"]);
     const YamlField tool_x = entry["tool_x"];
     Vec3 x = tool_x.vec3();
@@ -98,7 +99,7 @@ CaptureTarget loadCaptureTarget(const Model& model, const std::string& file_name
     handle.R_TG.col(0) = x;
     handle.R_TG.col(1) = z.cross(x);
     handle.R_TG.col(2) = z;
-    handle.standoff = entry["standoff"].nonNegativeNumber();
+    handle.standoff = entry["standoff"].numberWithin(0.0, bounds::kMaxGeometrySize, "m");
     target.handles.push_back(handle);
   }
   return target;
