@@ -6,6 +6,8 @@
 #include <map>
 #include <optional>
 
+#include "core/csv_table.hpp"
+#include "core/input_bounds.hpp"
 #include "core/input_error.hpp"
 #include "core/rotation.hpp"
 
@@ -13,25 +15,6 @@ namespace srw {
 namespace {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
-
-std::string trim(const std::string& text) {
-  const auto begin = text.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  const auto end = text.find_last_not_of(" \t\r");
-  return text.substr(begin, end - begin + 1);
-}
-
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
 
 // What a column holds.
 enum class Kind { Time, Joint, Position, Roll, Quaternion };
@@ -52,8 +35,7 @@ std::vector<std::string> jointColumnNames(const Model& model, int joint) {
 
 ConfigurationSamples loadTrajectoryCsv(const Model& model, const std::string& file_name, const VecX& q_default) {
   if (q_default.size() != model.nq) throw std::invalid_argument("loadTrajectoryCsv: q_default must have size nq");
-  std::ifstream stream(file_name);
-  if (!stream) throw InputError(file_name, "", "cannot open the file");
+  const CsvTable table = readCsvTable(file_name);
 
   std::map<std::string, std::pair<Kind, int>> known;
   known["time"] = {Kind::Time, 0};
@@ -74,17 +56,9 @@ ConfigurationSamples loadTrajectoryCsv(const Model& model, const std::string& fi
   const char* quaternion[4] = {"quat_w", "quat_x", "quat_y", "quat_z"};
   for (int i = 0; i < 4; ++i) known[quaternion[i]] = {Kind::Quaternion, i};
 
-  std::string line;
-  int line_number = 0;
-  std::vector<std::string> header;
-  while (header.empty() && std::getline(stream, line)) {
-    ++line_number;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    header = splitFields(t);
-  }
+  const std::vector<std::string>& header = table.header.fields;
   if (header.empty()) throw InputError(file_name, "", "empty file: expected a header row and samples");
-  const std::string header_field = "line " + std::to_string(line_number) + " (header)";
+  const std::string header_field = table.headerWhere();
 
   std::vector<std::optional<Column>> columns(header.size());
   std::map<std::pair<Kind, int>, std::string> seen;
@@ -133,28 +107,28 @@ ConfigurationSamples loadTrajectoryCsv(const Model& model, const std::string& fi
   if (rolls && quats) throw InputError(file_name, header_field, "give roll/pitch/yaw or a quaternion, not both");
 
   ConfigurationSamples samples;
-  while (std::getline(stream, line)) {
-    ++line_number;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    const std::vector<std::string> fields = splitFields(t);
-    const std::string where = "line " + std::to_string(line_number);
-    if (fields.size() != header.size())
-      throw InputError(file_name, where,
-                       "expected " + std::to_string(header.size()) + " fields, got " + std::to_string(fields.size()));
+  for (const CsvRow& row : table.rows) {
+    const std::vector<std::string>& fields = row.fields;
+    const std::string where = "line " + std::to_string(row.line);
     VecX q = q_default;
     double time = 0.0;
     Vec3 rpy = Vec3::Zero();
     Eigen::Vector4d quat = Eigen::Vector4d::Zero();
     for (std::size_t c = 0; c < fields.size(); ++c) {
       if (!columns[c]) continue;
-      char* end = nullptr;
-      const double value = std::strtod(fields[c].c_str(), &end);
-      if (fields[c].empty() || *end != '\0' || !std::isfinite(value))
-        throw InputError(file_name, where + ", column '" + header[c] + "'",
-                         "expected a finite number, got '" + fields[c] + "'");
+      const double value = csvNumber(table, row, c);
       const Column& column = *columns[c];
       const double v = value * column.scale;
+      // The limits of core/input_bounds.hpp, in SI units (FCL's distance
+      // queries lose all precision far beyond them).
+      const double limit = column.kind == Kind::Time       ? bounds::kMaxDuration
+                           : column.kind == Kind::Position ? bounds::kMaxPosition
+                           : column.kind == Kind::Quaternion ? 1e150
+                                                             : bounds::kMaxJointAngle;
+      if (!(std::abs(v) <= limit))
+        throw InputError(file_name, where + ", column '" + header[c] + "'",
+                         fields[c] + " is beyond the workbench's limit of " + std::to_string(limit) +
+                             " (SI units; core/input_bounds.hpp)");
       switch (column.kind) {
         case Kind::Time: time = v; break;
         case Kind::Joint: q[7 + column.index] = v; break;
@@ -165,8 +139,8 @@ ConfigurationSamples loadTrajectoryCsv(const Model& model, const std::string& fi
     }
     if (rolls) q.segment<4>(3) = quaternionFromRotation(rotationFromRollPitchYaw(rpy));
     if (quats) {
-      if (!(quat.norm() > 1e-12)) throw InputError(file_name, where, "zero base quaternion");
-      q.segment<4>(3) = quat.normalized();
+      if (!(quat.stableNorm() > 1e-12)) throw InputError(file_name, where, "zero base quaternion");
+      q.segment<4>(3) = quat.stableNormalized();
     }
     if (!samples.time.empty() && !(time > samples.time.back()))
       throw InputError(file_name, where + ", column 'time'",

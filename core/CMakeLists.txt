@@ -11,6 +11,7 @@ add_library(srw_core
   output_file.cpp
   model_export.cpp
   joint_trajectory.cpp
+  csv_table.cpp
   yaml_field.cpp
   robot_file.cpp
 )

@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/csv_table.hpp"
+#include "core/input_bounds.hpp"
 #include "core/input_error.hpp"
 
 namespace srw {
@@ -18,22 +21,6 @@ namespace {
 const char* const kRateSuffix = "_rate";
 const char* const kAccelerationSuffix = "_acc";
 const char* const kBaseNames[3] = {"base_roll", "base_pitch", "base_yaw"};
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return "";
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream stream(line);
-  while (std::getline(stream, field, ',')) fields.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();  // a trailing empty field counts
-  return fields;
-}
 
 std::string formatNumber(double value) {
   char buffer[32];
@@ -119,45 +106,19 @@ void JointTrajectory::validate() const {
 }
 
 JointTrajectory parseJointTrajectoryCsv(const std::string& text, const std::string& source) {
-  std::istringstream stream(text);
-  std::string line;
-  int line_number = 0;
-  std::vector<std::string> header;
-  int header_line = 0;
+  const CsvTable table = parseCsvTable(text, source);
+  const std::vector<std::string>& header = table.header.fields;
   std::vector<std::vector<double>> rows;
   std::vector<int> row_lines;
-  while (std::getline(stream, line)) {
-    ++line_number;
-    const std::string content = trim(line);
-    if (content.empty() || content[0] == '#') continue;
-    std::vector<std::string> fields = splitFields(content);
-    if (header.empty()) {
-      header = fields;
-      header_line = line_number;
-      continue;
-    }
-    const std::string where = "line " + std::to_string(line_number);
-    if (fields.size() != header.size())
-      throw InputError(source, where,
-                       "expected " + std::to_string(header.size()) + " fields (as the header), got " +
-                           std::to_string(fields.size()));
-    std::vector<double> values(fields.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      const std::string& field = fields[i];
-      char* end = nullptr;
-      errno = 0;
-      const double value = std::strtod(field.c_str(), &end);
-      if (field.empty() || end != field.c_str() + field.size() || errno == ERANGE || !std::isfinite(value))
-        throw InputError(source, where + ", column '" + header[i] + "'",
-                         "expected a finite number, got '" + field + "'");
-      values[i] = value;
-    }
+  for (const CsvRow& row : table.rows) {
+    std::vector<double> values(row.fields.size());
+    for (std::size_t i = 0; i < row.fields.size(); ++i) values[i] = csvNumber(table, row, i);
     rows.push_back(std::move(values));
-    row_lines.push_back(line_number);
+    row_lines.push_back(row.line);
   }
   if (header.empty()) throw InputError(source, "", "empty trajectory file (no header row)");
 
-  const std::string header_where = "line " + std::to_string(header_line) + " (header)";
+  const std::string header_where = table.headerWhere();
   if (header[0] != "time") throw InputError(source, header_where, "the first column must be 'time', got '" + header[0] + "'");
   if ((header.size() - 1) % 3 != 0 || header.size() < 4)
     throw InputError(source, header_where,
@@ -194,16 +155,30 @@ JointTrajectory parseJointTrajectoryCsv(const std::string& text, const std::stri
       throw InputError(source, "line " + std::to_string(row_lines[k]) + ", column 'time'",
                        "time must be strictly increasing (" + formatNumber(trajectory.time[k - 1]) + " then " +
                            formatNumber(trajectory.time[k]) + ")");
+    const std::string line = "line " + std::to_string(row_lines[k]);
+    auto bounded = [&](int column, double limit, const char* unit) {
+      const double value = rows[k][column];
+      if (!(std::abs(value) <= limit)) {
+        char problem[160];
+        std::snprintf(problem, sizeof problem, "%g %s is beyond the workbench's limit of %g %s (core/input_bounds.hpp)",
+                      value, unit, limit, unit);
+        throw InputError(source, line + ", column '" + header[column] + "'", problem);
+      }
+      return value;
+    };
+    bounded(0, bounds::kMaxDuration, "s");
     for (int c = 0; c < n; ++c) {
-      trajectory.position(k, c) = rows[k][1 + 3 * c];
-      trajectory.rate(k, c) = rows[k][2 + 3 * c];
-      trajectory.acceleration(k, c) = rows[k][3 + 3 * c];
+      trajectory.position(k, c) = bounded(1 + 3 * c, bounds::kMaxJointAngle, "rad");
+      trajectory.rate(k, c) = bounded(2 + 3 * c, bounds::kMaxAngularRate, "rad/s");
+      trajectory.acceleration(k, c) = bounded(3 + 3 * c, bounds::kMaxAngularAcceleration, "rad/s^2");
     }
   }
   return trajectory;
 }
 
 JointTrajectory readJointTrajectoryCsv(const std::string& file_name) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file_name, error)) throw InputError(file_name, "", "is a directory, not a file");
   std::ifstream in(file_name, std::ios::binary);
   if (!in) throw InputError(file_name, "", "cannot open the trajectory file");
   std::ostringstream text;
