@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "control/control_coordinates.hpp"
+#include "core/input_bounds.hpp"
 #include "core/joint_trajectory.hpp"
 #include "core/kinematics.hpp"
 #include "core/robot_file.hpp"
@@ -20,6 +21,13 @@ std::string resolvePath(const std::string& scenario_file, const std::string& pat
   const std::filesystem::path p(path);
   if (p.is_absolute()) return path;
   return (std::filesystem::path(scenario_file).parent_path() / p).lexically_normal().string();
+}
+
+// A duration, step or interval [s]: positive, within the limits of
+// core/input_bounds.hpp (step counts stay far from overflow).
+double timeSpan(const YamlField& field) {
+  field.positiveNumber();
+  return field.numberWithin(bounds::kMinTimeStep, bounds::kMaxDuration, "s");
 }
 
 bool isWord(const YamlField& field, const char* word) {
@@ -251,6 +259,8 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
   scenario.robot_file = resolvePath(file_name, robot.string());
   if (!std::filesystem::exists(scenario.robot_file))
     robot.fail("robot file '" + scenario.robot_file + "' does not exist");
+  if (std::filesystem::is_directory(scenario.robot_file))
+    robot.fail("'" + scenario.robot_file + "' is a directory, not a robot file");
   loaded.model = loadRobotFile(scenario.robot_file);
   const Model& model = loaded.model;
   const int n = 3 + model.nj;
@@ -302,6 +312,7 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
   if (auto attitude = controller.optional("base_attitude"))
     control.attitude_control = choice(*attitude, {"controlled", "free"}) == "controlled";
   control.period = controller["period"].nonNegativeNumber();
+  if (control.period != 0.0) timeSpan(controller["period"]);
   control.limits.torque = readLimits(model, controller["torque_limits"], false);
   control.limits.rate = VecX::Constant(n, kInfinity);
   if (auto rate = controller.optional("torque_rate_limits")) control.limits.rate = readLimits(model, *rate, true);
@@ -309,7 +320,7 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
   const YamlField simulation_field = root["simulation"];
   simulation_field.allowOnly({"duration", "plant", "integrator", "step", "tolerances", "output_interval"});
   SimulationSettings& simulation = scenario.simulation;
-  simulation.duration = simulation_field["duration"].positiveNumber();
+  simulation.duration = timeSpan(simulation_field["duration"]);
   if (auto plant = simulation_field.optional("plant"))
     simulation.plant = choice(*plant, {"full", "control_model"}) == "full" ? PlantKind::FullNonlinear : PlantKind::ControlModel;
   if (auto integrator = simulation_field.optional("integrator"))
@@ -317,7 +328,7 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
                                                                                    : IntegratorKind::DormandPrince;
   const bool rk4 = simulation.integrator == IntegratorKind::RungeKutta4;
   if (auto step = simulation_field.optional("step")) {
-    simulation.step = step->positiveNumber();
+    simulation.step = timeSpan(*step);
   } else if (rk4) {
     if (control.period == 0.0) simulation_field.fail("'step' is required with a continuous law (period 0)");
     simulation.step = control.period;
@@ -328,11 +339,11 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
     if (auto a = tolerances->optional("absolute")) simulation.adaptive.absolute_tolerance = a->positiveNumber();
   }
   simulation.output_interval = std::max(control.period, 0.01);
-  if (auto output = simulation_field.optional("output_interval")) simulation.output_interval = output->positiveNumber();
+  if (auto output = simulation_field.optional("output_interval")) simulation.output_interval = timeSpan(*output);
   const double interval = control.period > 0.0 ? control.period : (rk4 ? simulation.step : simulation.output_interval);
   control.model_update_interval = interval;
   if (auto update = controller.optional("model_update_interval"))
-    control.model_update_interval = update->positiveNumber();
+    control.model_update_interval = timeSpan(*update);
   simulation.adaptive.max_step = std::min(simulation.adaptive.max_step, interval);
   simulation.adaptive.initial_step = std::min(simulation.adaptive.initial_step, interval);
 
@@ -347,8 +358,8 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
 
   try {
     validateScenario(model, scenario);
-  } catch (const ScenarioError& error) {
-    throw InputError(file_name, error.field(), error.problem());
+  } catch (const InputError& error) {
+    throw error.inFile(file_name);
   }
   return loaded;
 }

@@ -20,7 +20,14 @@ bool isMultiple(double value, double unit) {
   return std::abs(ratio - std::round(ratio)) <= 1e-9 * std::max(1.0, ratio);
 }
 
-long roundedRatio(double value, double unit) { return std::max(1L, std::lround(value / unit)); }
+// Counts of steps stay far inside `long` (validateScenario refuses more
+// than kMaxControlIntervals): lround of 1e19 would be undefined, and the
+// run silently one step long.
+long roundedRatio(double value, double unit) {
+  const double ratio = value / unit;
+  if (!(ratio < 9e15)) throw std::invalid_argument("step count " + std::to_string(ratio) + " overflows");
+  return std::max(1L, std::lround(ratio));
+}
 
 // The interval between control instants (with period 0, the bookkeeping
 // interval: the RK4 step, or the output interval for Dormand-Prince).
@@ -257,6 +264,15 @@ void validateScenario(const Model& model, const Scenario& scenario) {
   if (controller.period == 0.0 && limits.hasRateLimits())
     throw ScenarioError("controller.torque_rate_limits", "need a positive control period");
   const double interval = controlInterval(scenario);
+  if (!(simulation.duration / interval <= kMaxControlIntervals))
+    throw ScenarioError("simulation.duration", "needs " + std::to_string(simulation.duration / interval) +
+                                                   " control intervals, more than the limit " +
+                                                   std::to_string(kMaxControlIntervals));
+  if (simulation.integrator == IntegratorKind::RungeKutta4 &&
+      !(simulation.duration / simulation.step <= kMaxControlIntervals))
+    throw ScenarioError("simulation.step", "needs " + std::to_string(simulation.duration / simulation.step) +
+                                               " integration steps, more than the limit " +
+                                               std::to_string(kMaxControlIntervals));
   if (!isMultiple(simulation.duration, interval))
     throw ScenarioError("simulation.duration", "must be a whole number of control periods");
   if (!(controller.model_update_interval > 0.0) || !isMultiple(controller.model_update_interval, interval) ||
@@ -292,6 +308,16 @@ void validateScenario(const Model& model, const Scenario& scenario) {
   if (!(analysis.precision > 0.0)) throw ScenarioError("analysis.precision", "must be positive");
   if (!(analysis.sign_change_deadband >= 0.0))
     throw ScenarioError("analysis.sign_change_deadband", "must not be negative");
+}
+
+ProjectedCost projectedCost(const Scenario& scenario) {
+  ProjectedCost cost;
+  const double interval = controlInterval(scenario);
+  cost.control_intervals = scenario.simulation.duration / interval;
+  cost.integrator_steps = scenario.simulation.integrator == IntegratorKind::RungeKutta4
+                              ? scenario.simulation.duration / scenario.simulation.step
+                              : cost.control_intervals;
+  return cost;
 }
 
 SimulationResult simulate(const Model& model, const Scenario& scenario, const RunOptions& options) {

@@ -41,6 +41,7 @@
 #include "control/control_model.hpp"
 #include "control/reference.hpp"
 #include "control/tracking_law.hpp"
+#include "core/input_error.hpp"
 #include "core/integrators.hpp"
 #include "core/model.hpp"
 #include "core/state_file.hpp"
@@ -105,20 +106,27 @@ struct Scenario {
 
 /// A scenario setting that is invalid; `field()` is its key path in the
 /// scenario file (e.g. `controller.period`), so the loader can name it.
-class ScenarioError : public std::invalid_argument {
- public:
-  ScenarioError(std::string field, const std::string& problem)
-      : std::invalid_argument(field + ": " + problem), field_(std::move(field)), problem_(problem) {}
-  const std::string& field() const { return field_; }
-  const std::string& problem() const { return problem_; }
-
- private:
-  std::string field_, problem_;
-};
+/// (The workbench's one error type, core/input_error.hpp, thrown without
+/// the file: loadScenarioFile adds it.)
+using ScenarioError = InputError;
 
 /// Checks a scenario against its model (sizes, positive period/duration,
 /// multiples, gains, limits); throws ScenarioError naming the setting.
 void validateScenario(const Model& model, const Scenario& scenario);
+
+/// Hard limit on the control intervals (and RK4 steps) of one run: the
+/// counts stay exact in a double and far inside `long`. Runs far shorter than
+/// this are still refused by the apps' projected-cost check (see
+/// projectedCost) unless the user allows them.
+constexpr double kMaxControlIntervals = 1e12;
+
+/// What a run will cost before it starts: control instants, and integrator
+/// steps (RK4: exact; Dormand-Prince: at least one per control interval).
+struct ProjectedCost {
+  double control_intervals = 0.0;
+  double integrator_steps = 0.0;
+};
+ProjectedCost projectedCost(const Scenario& scenario);
 
 /// Options of one call that do not change the physics.
 struct RunOptions {

@@ -86,6 +86,9 @@ void validateTuningSettings(const Model& model, const TuningSettings& s) {
     throw TuningSettingsError("search.global_fraction", "must be in [0, 1]");
   if (s.max_evaluations < 1) throw TuningSettingsError("search.max_evaluations", "must be at least 1");
   if (!(s.max_wall_time > 0.0)) throw TuningSettingsError("search.max_wall_time", "must be positive");
+  // A budget is what keeps a search from running forever: at most a day.
+  if (!(s.max_wall_time <= 86400.0))
+    throw TuningSettingsError("search.max_wall_time", "at most 86400 s (a day); got " + std::to_string(s.max_wall_time));
   if (s.threads < 1 || s.threads > 64) throw TuningSettingsError("search.threads", "must be in [1, 64]");
   if (s.max_evaluations < s.threads)
     throw TuningSettingsError("search.max_evaluations", "must be at least one per thread");
@@ -101,7 +104,8 @@ void validateTuningSettings(const Model& model, const TuningSettings& s) {
   if (!s.include_nominal && s.initial_states.empty() && s.dispersion.count == 0)
     throw TuningSettingsError("robust.nominal", "no initial condition left to tune on");
   if (s.bound_nodes < 4 || s.bound_nodes > 400) throw TuningSettingsError("bound.nodes", "must be in [4, 400]");
-  if (!(s.bound_max_wall_time > 0.0)) throw TuningSettingsError("bound.max_wall_time", "must be positive");
+  if (!(s.bound_max_wall_time > 0.0 && s.bound_max_wall_time <= 86400.0))
+    throw TuningSettingsError("bound.max_wall_time", "must be positive and at most 86400 s (a day)");
 }
 
 TuningSettings readTuningSettings(const Model& model, const YamlField& root) {
@@ -186,9 +190,8 @@ TuningSettings readTuningSettings(const Model& model, const YamlField& root) {
   }
   try {
     validateTuningSettings(model, s);
-  } catch (const TuningSettingsError& error) {
-    const std::string prefix = root.path().empty() ? "" : root.path() + ".";
-    throw InputError(root.file(), prefix + error.field(), error.problem());
+  } catch (const InputError& error) {
+    throw error.inFile(root.file(), root.path().empty() ? "" : root.path() + ".");
   }
   return s;
 }

@@ -55,6 +55,7 @@
 #include <string>
 #include <vector>
 
+#include "core/input_error.hpp"
 #include "core/model.hpp"
 #include "core/state_file.hpp"
 #include "core/yaml_field.hpp"
@@ -111,16 +112,9 @@ const std::vector<std::string>& globalAlgorithmNames();
 const std::vector<std::string>& localAlgorithmNames();
 
 /// A setting that is invalid; `field()` is its key path in the tuning file.
-class TuningSettingsError : public std::invalid_argument {
- public:
-  TuningSettingsError(std::string field, const std::string& problem)
-      : std::invalid_argument(field + ": " + problem), field_(std::move(field)), problem_(problem) {}
-  const std::string& field() const { return field_; }
-  const std::string& problem() const { return problem_; }
-
- private:
-  std::string field_, problem_;
-};
+/// (The workbench's one error type, core/input_error.hpp, thrown without
+/// the file: the loaders add it.)
+using TuningSettingsError = InputError;
 
 /// Checks ranges and names (bounds positive and ordered, known algorithms,
 /// budgets positive, at least one case, state sizes); throws
