@@ -25,7 +25,8 @@ Mat3 angleRatesFromAngularVelocity(const Vec3& rpy) {
   const double sin_pitch = std::sin(rpy[1]), cos_pitch = std::cos(rpy[1]);
   if (!(std::abs(cos_pitch) > kAttitudeSingularityCosine))
     throw AttitudeSingularity("roll-pitch-yaw coordinates singular: pitch " + std::to_string(rpy[1] * 180.0 / kPi) +
-                              " deg is too close to +-90 deg");
+                              " deg is within the singularity margin (" + std::to_string(kAttitudeSingularityMarginDeg) +
+                              " deg) of +-90 deg");
   const double tan_pitch = sin_pitch / cos_pitch;
   Mat3 E_inverse;
   E_inverse << 1.0, sin_roll * tan_pitch, cos_roll * tan_pitch,

@@ -42,8 +42,15 @@ class AttitudeSingularity : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// |cos(pitch)| below this is treated as singular.
-constexpr double kAttitudeSingularityCosine = 1e-6;
+/// The documented singularity margin: a pitch within 5 deg of +-90 deg ends
+/// a run with the status attitude_singular. Why 5 deg: the angle-rate map
+/// E^-1 grows like 1/cos(pitch) (11.5 at 85 deg) and its derivative like
+/// 1/cos^2 (131); at 89.999 deg (the old limit, |cos| > 1e-6) one control
+/// period turned roll and yaw by 107 deg and V by 38x: a run that is
+/// numerically meaningless, then reported as completed.
+constexpr double kAttitudeSingularityMarginDeg = 5.0;
+/// |cos(pitch)| at or below this (sin of the margin) is treated as singular.
+constexpr double kAttitudeSingularityCosine = 0.087155742747658166;  // sin(5 deg)
 
 /// E(rpy) with w_IB_B = E rpy_dot (see the file comment). Only roll and pitch
 /// enter.

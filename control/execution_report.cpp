@@ -229,8 +229,41 @@ std::string summaryJson(const Model& model, const Scenario& scenario, const Simu
       {"model_updates", result.model_updates},
       {"coordinates", coordinates},
       {"actuators", actuators},
+      {"flags", runQualityFlags(scenario, result)},
       {"units", "SI: rad, rad/s, N m, s, kg m/s, kg m^2/s; attitude = roll, pitch, yaw of R_IB = Rz Ry Rx"}};
   return summary.dump(2) + "\n";
+}
+
+std::vector<std::string> runQualityFlags(const Scenario& scenario, const SimulationResult& result) {
+  std::vector<std::string> flags;
+  const double seconds = std::max(result.end_time, 1e-300);
+  char text[256];
+  for (const ActuatorSummary& a : result.actuators) {
+    const double rate = a.sign_changes / seconds;
+    if (rate > kChatterSignChangesPerSecond) {
+      std::snprintf(text, sizeof text, "chatter: %s changed sign %d times in %.3g s (%.3g per second, limit %.3g)",
+                    a.name.c_str(), a.sign_changes, result.end_time, rate, kChatterSignChangesPerSecond);
+      flags.push_back(text);
+    }
+  }
+  // The largest error over the controlled coordinates, at the start and at
+  // the end: one coordinate may grow while the others converge (coupling
+  // moves the joints the law does not drive yet); the largest may not.
+  const bool attitude_free = !scenario.controller.attitude_control;
+  const CoordinateSummary* initial = nullptr;
+  const CoordinateSummary* final = nullptr;
+  for (std::size_t i = 0; i < result.coordinates.size(); ++i) {
+    if (attitude_free && i < 3) continue;  // reported only, not controlled
+    const CoordinateSummary& c = result.coordinates[i];
+    if (!initial || c.initial_error > initial->initial_error) initial = &c;
+    if (!final || !(c.final_error <= final->final_error)) final = &c;
+  }
+  if (initial && final && !(final->final_error <= std::max(initial->initial_error, scenario.analysis.settling_band))) {
+    std::snprintf(text, sizeof text, "error grew: the largest error went from %.3g rad (%s) to %.3g rad (%s)",
+                  initial->initial_error, initial->name.c_str(), final->final_error, final->name.c_str());
+    flags.push_back(text);
+  }
+  return flags;
 }
 
 std::vector<PlotFile> plotFiles(const Model& model, int arm) {

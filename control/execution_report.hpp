@@ -28,6 +28,19 @@ std::string historyCsv(const Model& model, const SimulationResult& result);
 /// factor. NaN and infinity are written as null.
 std::string summaryJson(const Model& model, const Scenario& scenario, const SimulationResult& result);
 
+/// Thresholds of the run-quality flags (a completed run that should not be
+/// trusted as a normal one): chatter, more than kChatterSignChangesPerSecond
+/// dead-banded sign changes of one actuator's applied torque per simulated
+/// second (a bang-bang limit cycle at the control rate; the reference runs
+/// stay below 2 per second); a growing error, the largest final |e| over the
+/// controlled coordinates above both the largest initial |e| and the
+/// settling band (NaN counts as grown).
+constexpr double kChatterSignChangesPerSecond = 20.0;
+
+/// The flags raised by a run ("chatter: ...", "error grew: ..."), empty for a
+/// normal one. srexec lists them in summary.json (`flags`) and exits 1.
+std::vector<std::string> runQualityFlags(const Scenario& scenario, const SimulationResult& result);
+
 /// A plot of the run.
 struct PlotFile {
   std::string name;   ///< file name (PNG)

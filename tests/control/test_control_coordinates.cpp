@@ -52,7 +52,14 @@ TEST(AttitudeKinematics, InverseIsTheInverse) {
 TEST(AttitudeKinematics, SingularAtPitchNinetyDegrees) {
   EXPECT_THROW(angleRatesFromAngularVelocity(Vec3(0.1, kPi / 2, 0.2)), AttitudeSingularity);
   EXPECT_THROW(angleRatesFromAngularVelocity(Vec3(0.1, -kPi / 2 + 1e-9, 0.2)), AttitudeSingularity);
-  EXPECT_NO_THROW(angleRatesFromAngularVelocity(Vec3(0.1, kPi / 2 - 1e-3, 0.2)));
+  // The documented margin (issue 11: 89.999 deg passed and the run was
+  // meaningless): singular within 5 deg of +-90 deg, regular just outside.
+  const double margin = kAttitudeSingularityMarginDeg * kPi / 180.0;
+  EXPECT_THROW(angleRatesFromAngularVelocity(Vec3(0.1, kPi / 2 - 1e-3, 0.2)), AttitudeSingularity);
+  EXPECT_THROW(angleRatesFromAngularVelocity(Vec3(0.1, 89.999 * kPi / 180, 0.2)), AttitudeSingularity);
+  EXPECT_THROW(angleRatesFromAngularVelocity(Vec3(0.1, -kPi / 2 + margin * 0.999, 0.2)), AttitudeSingularity);
+  EXPECT_NO_THROW(angleRatesFromAngularVelocity(Vec3(0.1, kPi / 2 - margin * 1.001, 0.2)));
+  EXPECT_NO_THROW(angleRatesFromAngularVelocity(Vec3(0.1, -kPi / 2 + margin * 1.001, 0.2)));
   EXPECT_NEAR(angularVelocityFromAngleRates(Vec3(0.3, 0.4, 0.5)).determinant(), std::cos(0.4), 1e-14);
 }
 
