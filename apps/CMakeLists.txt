@@ -1,6 +1,8 @@
 # Thin command-line tools: parse arguments, call the libraries, write files.
 add_library(srw_app_support STATIC support/app_main.cpp support/gnuplot.cpp)
-target_link_libraries(srw_app_support PUBLIC srw_core PRIVATE srw_warnings)
+find_package(Threads REQUIRED)
+# Threads: the signal-cleanup thread (support/app_main.hpp).
+target_link_libraries(srw_app_support PUBLIC srw_core Threads::Threads PRIVATE srw_warnings)
 
 function(srw_add_app name)
   add_executable(${name} ${name}.cpp)

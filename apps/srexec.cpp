@@ -14,6 +14,7 @@
 #include "control/execution_report.hpp"
 #include "control/scenario.hpp"
 #include "control/simulation.hpp"
+#include "core/input_error.hpp"
 #include "core/output_file.hpp"
 
 namespace {
@@ -51,10 +52,30 @@ std::string readText(const std::string& path) {
   return text.str();
 }
 
-int execute(const std::string& scenario_file, const std::string& output_dir, bool quiet) {
+// Integrator steps a run may take without --allow-long-run: minutes of
+// wall time at the full plant's 4e3-1e4 RK4 steps per second (paper.yaml:
+// 8000 steps in 1.8 s on the shared 2-core machine); 125 times paper.yaml.
+constexpr double kStepBudget = 1e6;
+
+int execute(const std::string& scenario_file, const std::string& output_dir, bool quiet, bool force,
+            bool allow_long_run) {
+  checkOutputDirectory(output_dir, force);
   const LoadedScenario loaded = loadScenarioFile(scenario_file);
   const Model& model = loaded.model;
   const Scenario& scenario = loaded.scenario;
+  const ProjectedCost cost = projectedCost(scenario);
+  if (cost.integrator_steps > kStepBudget && !allow_long_run) {
+    char problem[320];
+    std::snprintf(problem, sizeof problem,
+                  "the run needs %.3g integration steps (%.3g control intervals; duration %g s, step %g s), more "
+                  "than the budget of %.0e: hours of wall time. Give --allow-long-run to run it anyway",
+                  cost.integrator_steps, cost.control_intervals, scenario.simulation.duration,
+                  scenario.simulation.integrator == IntegratorKind::RungeKutta4 ? scenario.simulation.step
+                                                                                : scenario.simulation.output_interval,
+                  kStepBudget);
+    throw InputError(scenario_file, "simulation.duration", problem);
+  }
+  StagedDirectory out(output_dir);
 
   Progress progress(!quiet, scenario.simulation.duration);
   RunOptions options;
@@ -62,7 +83,6 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
   const SimulationResult result = simulate(model, scenario, options);
   progress.finish();
 
-  StagedDirectory out(output_dir);
   writeFileAtomically(out.file("history.csv"), historyCsv(model, result));
   writeFileAtomically(out.file("summary.json"), summaryJson(model, scenario, result));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
@@ -101,7 +121,12 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
         std::printf("  %-28s %s\n", plot.name.c_str(), plot.title.c_str());
   }
   if (!plotted) std::fprintf(stderr, "srexec: no plots: %s\n", error.c_str());
-  return result.status == SimulationResult::Status::Completed ? apps::kExitOk : apps::kExitOutcome;
+  if (result.status != SimulationResult::Status::Completed)  // said even with --quiet
+    std::fprintf(stderr, "srexec: %s: %s\n", statusName(result.status), result.message.c_str());
+  const std::vector<std::string> flags = runQualityFlags(scenario, result);
+  for (const std::string& flag : flags) std::fprintf(stderr, "srexec: FLAGGED: %s\n", flag.c_str());
+  const bool normal = result.status == SimulationResult::Status::Completed && flags.empty();
+  return normal ? apps::kExitOk : apps::kExitOutcome;
 }
 
 }  // namespace
@@ -111,13 +136,19 @@ int main(int argc, char** argv) {
       "srexec: run a closed-loop scenario (Lyapunov tracking law, full nonlinear free-floating plant).\n"
       "  srexec SCENARIO.yaml --output DIR [--quiet]\n"
       "Writes DIR/history.csv, DIR/summary.json, DIR/scenario.yaml and PNG plots.\n"
-      "Exit codes: 0 run completed, 1 run ended early (attitude singularity, divergence, integrator\n"
-      "failure; outputs still written), 2 bad input, 3 internal error."};
+      "Exit codes: 0 run completed, 1 run ended early (attitude singularity within 5 deg of +-90 deg\n"
+      "pitch, divergence, integrator failure) or was flagged (chatter, an error that grew; see\n"
+      "summary.json 'flags'); outputs still written; 2 bad input (nothing written), 3 internal error\n"
+      "(a non-finite value about to be written, ...). SIGINT/SIGTERM: exit 130/143, nothing left behind."};
   std::string scenario_file, output_dir;
-  bool quiet = false;
+  bool quiet = false, force = false, allow_long_run = false;
   app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1)")->required();
   app.add_option("--output,-o", output_dir, "output directory (replaced when the run is complete)")->required();
   app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
+  app.add_flag("--force", force, "replace an existing output directory the workbench did not write");
+  app.add_flag("--allow-long-run", allow_long_run,
+               "run even when the projected cost exceeds 1e6 integration steps (refused by default)");
   if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;
-  return srw::apps::runApp("srexec", [&] { return execute(scenario_file, output_dir, quiet); });
+  return srw::apps::runApp("srexec",
+                           [&] { return execute(scenario_file, output_dir, quiet, force, allow_long_run); });
 }

@@ -14,6 +14,7 @@
 #include "apps/support/gnuplot.hpp"
 #include "core/dynamics.hpp"
 #include "core/free_floating.hpp"
+#include "core/input_bounds.hpp"
 #include "core/kinematics.hpp"
 #include "core/model_export.hpp"
 #include "core/output_file.hpp"
@@ -92,6 +93,11 @@ json evaluate(const Model& model, const RobotState& state) {
   return result;
 }
 
+// Drift sampling interval [s], and the longest drift run without
+// --allow-long-run [s] (~30 000 samples at tolerance 1e-11: minutes).
+constexpr double kDriftSample = 0.02;
+constexpr double kDriftBudget = 600.0;
+
 // Free drift: no force on the base, zero joint torques, from the given state.
 int drift(const Model& model, const RobotState& state, double duration, const std::string& output_dir, bool quiet) {
   StagedDirectory out(output_dir);
@@ -131,7 +137,7 @@ int drift(const Model& model, const RobotState& state, double duration, const st
   record(0.0, y);
   const auto start = std::chrono::steady_clock::now();
   const bool show_progress = !quiet && isatty(fileno(stderr));
-  const double sample = 0.02;
+  const double sample = kDriftSample;
   AdaptiveResult total;
   for (int k = 1; k * sample <= duration + 1e-12; ++k) {
     const AdaptiveResult r = integrator.integrate(f, (k - 1) * sample, k * sample, y, freeFloatingProjection(model));
@@ -159,6 +165,7 @@ int drift(const Model& model, const RobotState& state, double duration, const st
       {"max_angular_momentum_drift_kg_m2_s", worst_angular},
       {"initial_linear_momentum", toJson(h0.linear)},
       {"initial_angular_momentum_about_com", toJson(h0.angular_about_com)}};
+  requireFiniteJson(summary, "drift_summary.json");
   writeFileAtomically(out.file("drift_summary.json"), summary.dump(2) + "\n");
 
   std::string error;
@@ -203,7 +210,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 2 bad input, 3 internal error."};
   std::string robot_file, state_file, mjcf_file, urdf_file, output_dir;
   double drift_seconds = 0.0;
-  bool quiet = false;
+  bool quiet = false, force = false, allow_long_run = false;
   app.add_option("robot", robot_file, "robot file (YAML, srw-robot/1)")->required();
   app.add_option("--state", state_file, "state file (YAML, srw-state/1)");
   app.add_option("--export-mjcf", mjcf_file, "write the model as MuJoCo MJCF");
@@ -211,21 +218,42 @@ int main(int argc, char** argv) {
   app.add_option("--drift", drift_seconds, "simulate free drift for this many seconds (needs --state, --output)");
   app.add_option("--output", output_dir, "output directory for --drift");
   app.add_flag("--quiet", quiet, "no progress or summary lines");
+  app.add_flag("--force", force, "replace an existing --output directory the workbench did not write");
+  app.add_flag("--allow-long-run", allow_long_run, "allow a drift longer than 600 s (refused by default)");
+  CLI::Option* drift_option = app.get_option("--drift");
   if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;
 
   return srw::apps::runApp("srmodel", [&] {
     // Everything is read and checked before anything is written.
-    if (drift_seconds < 0.0) throw std::invalid_argument("--drift: must be positive");
-    if (drift_seconds > 0.0 && (state_file.empty() || output_dir.empty()))
+    const bool drifting = drift_option->count() > 0;
+    char problem[256];
+    if (drifting && !(drift_seconds > 0.0 && drift_seconds <= srw::bounds::kMaxDuration)) {
+      std::snprintf(problem, sizeof problem, "--drift: must be a positive finite number of seconds, at most %g (got %g)",
+                    srw::bounds::kMaxDuration, drift_seconds);
+      throw std::invalid_argument(problem);
+    }
+    if (drifting && drift_seconds > kDriftBudget && !allow_long_run) {
+      std::snprintf(problem, sizeof problem,
+                    "--drift %g: %.3g samples of the adaptive integrator at tolerance 1e-11, beyond the budget of "
+                    "%g s (minutes of wall time); give --allow-long-run to run it anyway",
+                    drift_seconds, drift_seconds / kDriftSample, kDriftBudget);
+      throw std::invalid_argument(problem);
+    }
+    if (drifting && (state_file.empty() || output_dir.empty()))
       throw std::invalid_argument("--drift needs --state and --output");
+    if (drifting) srw::checkOutputDirectory(output_dir, force);
+    if (app.get_option("--export-mjcf")->count() > 0) srw::checkOutputFile(mjcf_file, "--export-mjcf");
+    if (app.get_option("--export-urdf")->count() > 0) srw::checkOutputFile(urdf_file, "--export-urdf");
     const srw::Model model = srw::loadRobotFile(robot_file);
     std::optional<srw::RobotState> state;
     if (!state_file.empty()) state = srw::loadStateFile(model, state_file);
     if (!mjcf_file.empty()) srw::writeFileAtomically(mjcf_file, srw::exportMjcf(model));
     if (!urdf_file.empty()) srw::writeFileAtomically(urdf_file, srw::exportUrdf(model));
-    if (drift_seconds > 0.0) return drift(model, *state, drift_seconds, output_dir, quiet);
+    if (drifting) return drift(model, *state, drift_seconds, output_dir, quiet);
     if (state) {
-      std::cout << evaluate(model, *state).dump(2) << "\n";
+      const json result = evaluate(model, *state);
+      srw::requireFiniteJson(result, "the evaluation at " + state_file);
+      std::cout << result.dump(2) << "\n";
     } else if (mjcf_file.empty() && urdf_file.empty()) {
       printSummary(model, std::cout);
     }

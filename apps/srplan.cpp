@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
   std::string target_file, robot_file, start_file, output_dir, base_mode = "free", planner = "rrtconnect";
   double margin = 0.02, time_budget = 20.0, duration = 0.0;
   unsigned int seed = 1;
-  bool quiet = false;
+  bool quiet = false, force = false;
   app.add_option("target", target_file, "target file (YAML, srw-target/1 with mass and handles)")->required();
   app.add_option("--robot", robot_file, "robot file (YAML, srw-robot/1); default: the scenario's");
   app.add_option("--start", start_file, "start state (srw-state/1) or scenario (srw-scenario/1: its initial_state)")
@@ -217,9 +217,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "trajectory duration before torque scaling [s] (default: from the path)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
+  app.add_flag("--force", force, "replace an existing output directory the workbench did not write");
   if (const auto exit_code = apps::parseCommandLine(app, argc, argv)) return *exit_code;
 
   return apps::runApp("srplan", [&] {
+    checkOutputDirectory(output_dir, force);
     const Start start = loadStart(start_file, robot_file);
     const Model model = loadRobotFile(start.robot_file);
     const CaptureTarget target = loadCaptureTarget(model, target_file);

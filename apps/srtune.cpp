@@ -57,7 +57,8 @@ class ProgressBar {
 };
 
 int tune(const std::string& scenario_file, const std::string& tuning_file, const std::string& output_dir,
-         std::optional<unsigned> seed, bool quiet) {
+         std::optional<unsigned> seed, bool quiet, bool force) {
+  checkOutputDirectory(output_dir, force);
   const LoadedScenario loaded = loadScenarioFile(scenario_file);
   const Model& model = loaded.model;
   // --tuning, else the scenario's own `tuning:` section, else the defaults.
@@ -70,9 +71,9 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
   validateTuningSettings(model, settings);
   try {
     checkTuningProblem(model, loaded.scenario, settings);
-  } catch (const TuningSettingsError& error) {
-    throw InputError(settings_file.empty() ? scenario_file : settings_file,
-                     (settings_file == scenario_file ? "tuning." : "") + error.field(), error.problem());
+  } catch (const InputError& error) {
+    throw error.inFile(settings_file.empty() ? scenario_file : settings_file,
+                       settings_file == scenario_file ? "tuning." : "");
   }
   Scenario scenario = loaded.scenario;
   if (settings.settling_band) scenario.analysis.settling_band = *settings.settling_band;
@@ -116,8 +117,9 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
   StagedDirectory out(output_dir);
   writeFileAtomically(out.file("report.json"), tuningReportJson(model, scenario, settings, result, bounds));
   writeFileAtomically(out.file("convergence.csv"), convergenceCsv(result));
-  std::string error;
-  bool plotted = apps::runGnuplot(convergencePlotScript(result, out.path(), "convergence.csv", "convergence.png"), error);
+  std::string error = "no evaluation finished within the budget: nothing to plot";
+  bool plotted = !result.evaluations.empty() &&
+                 apps::runGnuplot(convergencePlotScript(result, out.path(), "convergence.csv", "convergence.png"), error);
   if (tuned) {
     // The gains file srexec reads as `controller.gains: {file: gains.yaml}`,
     // and the executor's own outputs for the tuned run (nominal case).
@@ -182,7 +184,7 @@ int main(int argc, char** argv) {
       "2 bad input (nothing written), 3 internal error."};
   std::string scenario_file, tuning_file, output_dir;
   unsigned seed_value = 0;
-  bool quiet = false;
+  bool quiet = false, force = false;
   app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1)")->required();
   app.add_option("--tuning,-t", tuning_file,
                  "tuning file (YAML, srw-tuning/1); without it the scenario's `tuning:` section, or the defaults");
@@ -190,8 +192,9 @@ int main(int argc, char** argv) {
   CLI::Option* seed_option =
       app.add_option("--seed,-s", seed_value, "random seed of the search (overrides the tuning file's)");
   app.add_flag("--quiet,-q", quiet, "no progress bar or summary lines");
+  app.add_flag("--force", force, "replace an existing output directory the workbench did not write");
   if (const auto code = srw::apps::parseCommandLine(app, argc, argv)) return *code;
   std::optional<unsigned> seed;
   if (seed_option->count() > 0) seed = seed_value;
-  return srw::apps::runApp("srtune", [&] { return tune(scenario_file, tuning_file, output_dir, seed, quiet); });
+  return srw::apps::runApp("srtune", [&] { return tune(scenario_file, tuning_file, output_dir, seed, quiet, force); });
 }

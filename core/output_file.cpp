@@ -1,30 +1,144 @@
 #include "core/output_file.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace srw {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Temporaries of this process not yet in place. The mutex is held across
+// each commit's renames, and for good by abandonPendingOutputs.
+std::mutex& pendingMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+std::set<std::string>& pendingPaths() {
+  static std::set<std::string> paths;
+  return paths;
+}
+void registerPending(const std::string& path) {
+  std::lock_guard<std::mutex> lock(pendingMutex());
+  pendingPaths().insert(path);
+}
+void unregisterPending(const std::string& path) {
+  std::lock_guard<std::mutex> lock(pendingMutex());
+  pendingPaths().erase(path);
+}
+
+[[noreturn]] void refuse(const std::string& option, const std::string& path, const std::string& problem) {
+  throw std::invalid_argument(option + " '" + path + "': " + problem);
+}
+
+void checkParent(const std::string& path, const std::string& option) {
+  const fs::path parent = fs::absolute(fs::path(path)).parent_path();
+  std::error_code error;
+  if (!fs::is_directory(parent, error)) refuse(option, path, "the parent directory " + parent.string() + " does not exist");
+  if (::access(parent.c_str(), W_OK | X_OK) != 0)
+    refuse(option, path, "the parent directory " + parent.string() + " is not writable");
+}
+
+std::string withoutTrailingSlashes(std::string path) {
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  return path;
+}
+
+}  // namespace
+
+void checkOutputDirectory(const std::string& given, bool force, const std::string& option) {
+  if (given.empty()) refuse(option, given, "empty path");
+  const std::string path = withoutTrailingSlashes(given);
+  const fs::path absolute = fs::absolute(fs::path(path)).lexically_normal();
+  if (absolute == absolute.root_path() || path == "." || path == "..")
+    refuse(option, given, "refusing to replace " + absolute.string() + " (give a directory to create)");
+  checkParent(path, option);
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(path, error);
+  if (!fs::exists(status)) return;
+  if (!fs::is_directory(status)) refuse(option, given, "exists and is not a directory");
+  if (fs::exists(fs::path(path) / kOutputMarker) || fs::is_empty(path, error) || force) return;
+  refuse(option, given,
+         "an existing directory the workbench did not write (no " + std::string(kOutputMarker) +
+             " marker); it would be replaced: give --force, or another path");
+}
+
+void checkOutputFile(const std::string& path, const std::string& option) {
+  if (path.empty()) refuse(option, path, "empty path");
+  std::error_code error;
+  if (fs::is_directory(path, error)) refuse(option, path, "is a directory; give a file name");
+  if (path.back() == '/') refuse(option, path, "names a directory; give a file name");
+  checkParent(path, option);
+}
+
+void abandonPendingOutputs() {
+  pendingMutex().lock();  // never unlocked: no commit may follow
+  for (const std::string& path : pendingPaths()) {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  pendingPaths().clear();
+}
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
+  if (fs::path(path).extension() == ".csv") requireFiniteCsv(content, fs::path(path).filename().string());
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  registerPending(temporary);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    if (!out) {
+      unregisterPending(temporary);
+      throw std::runtime_error(path + ": cannot open for writing");
+    }
     out << content;
     out.flush();
     if (!out) {
       std::remove(temporary.c_str());
+      unregisterPending(temporary);
       throw std::runtime_error(path + ": write failed");
     }
   }
   std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot rename into place: " + error.message());
+  {
+    std::lock_guard<std::mutex> lock(pendingMutex());
+    fs::rename(temporary, path, error);
+    if (error) std::remove(temporary.c_str());
+    pendingPaths().erase(temporary);
+  }
+  if (error) throw std::runtime_error(path + ": cannot rename into place: " + error.message());
+}
+
+void requireFiniteCsv(const std::string& csv, const std::string& what) {
+  const std::size_t header_end = csv.find('\n');
+  std::size_t row = 0, column = 0, start = header_end == std::string::npos ? csv.size() : header_end + 1;
+  for (std::size_t i = start; i <= csv.size(); ++i) {
+    if (i < csv.size() && csv[i] != ',' && csv[i] != '\n') continue;
+    const std::string field = csv.substr(start, i - start);
+    if (field == "inf" || field == "-inf" || field == "+inf" || field == "Infinity" || field == "-Infinity") {
+      // Name the column from the header.
+      std::string name = "column " + std::to_string(column + 1);
+      std::size_t from = 0;
+      for (std::size_t c = 0; c <= column && from <= header_end; ++c) {
+        const std::size_t to = std::min(csv.find(',', from), header_end);
+        if (c == column) name = csv.substr(from, to - from);
+        from = to + 1;
+      }
+      throw NonFiniteOutput(what + ": " + name + " at data row " + std::to_string(row + 1) + " is " + field +
+                            " (not finite); nothing written");
+    }
+    start = i + 1;
+    if (i < csv.size() && csv[i] == '\n') {
+      ++row;
+      column = 0;
+    } else {
+      ++column;
+    }
   }
 }
 
@@ -32,30 +146,47 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
 
 namespace srw {
 
-StagedDirectory::StagedDirectory(std::string final_path) : final_(std::move(final_path)) {
-  while (final_.size() > 1 && final_.back() == '/') final_.pop_back();
+StagedDirectory::StagedDirectory(std::string final_path) : final_(withoutTrailingSlashes(std::move(final_path))) {
   staging_ = final_ + ".partial." + std::to_string(::getpid());
   std::error_code error;
-  std::filesystem::remove_all(staging_, error);
-  std::filesystem::create_directories(staging_, error);
-  if (error) throw std::runtime_error(final_ + ": cannot create the output directory: " + error.message());
+  {
+    // Registered before it exists: a signal in between leaves nothing.
+    std::lock_guard<std::mutex> lock(pendingMutex());
+    pendingPaths().insert(staging_);
+    fs::remove_all(staging_, error);
+    fs::create_directories(staging_, error);
+  }
+  if (error) {
+    unregisterPending(staging_);
+    throw std::runtime_error(final_ + ": cannot create the output directory: " + error.message());
+  }
+  std::ofstream(fs::path(staging_) / kOutputMarker) << "written by the space-robot workbench; "
+                                                      "the directory is replaced by the next run\n";
 }
 
 StagedDirectory::~StagedDirectory() {
   if (committed_) return;
   std::error_code error;
-  std::filesystem::remove_all(staging_, error);
+  fs::remove_all(staging_, error);
+  unregisterPending(staging_);
 }
 
 void StagedDirectory::commit() {
+  std::lock_guard<std::mutex> lock(pendingMutex());
   std::error_code error;
   const std::string old = final_ + ".old." + std::to_string(::getpid());
-  const bool existed = std::filesystem::exists(final_);
-  if (existed) std::filesystem::rename(final_, old, error);
+  std::error_code absent;  // set when there is nothing there: not an error
+  const bool existed = fs::exists(fs::symlink_status(final_, absent));
+  if (existed) fs::rename(final_, old, error);
   if (error) throw std::runtime_error(final_ + ": cannot replace the output directory: " + error.message());
-  std::filesystem::rename(staging_, final_, error);
-  if (error) throw std::runtime_error(final_ + ": cannot move the output into place: " + error.message());
-  if (existed) std::filesystem::remove_all(old, error);
+  fs::rename(staging_, final_, error);
+  if (error) {
+    std::error_code ignored;
+    if (existed) fs::rename(old, final_, ignored);  // put the earlier output back
+    throw std::runtime_error(final_ + ": cannot move the output into place: " + error.message());
+  }
+  if (existed) fs::remove_all(old, error);
+  pendingPaths().erase(staging_);
   committed_ = true;
 }
 

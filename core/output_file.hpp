@@ -1,7 +1,13 @@
 #pragma once
 /// @file
-/// Output that is never left half-written: write to a temporary name beside
-/// the target, then rename (atomic on one file system).
+/// Output that is never left half-written, never silently replaces what the
+/// workbench did not write, and is cleaned up on SIGINT/SIGTERM: write to a
+/// temporary name beside the target, then rename (atomic on one file system).
+///
+/// Every temporary (a file being written, a staging directory) is registered
+/// while it exists; abandonPendingOutputs() removes them all, for the apps'
+/// signal handler (apps/support/app_main.hpp).
+#include <stdexcept>
 #include <string>
 
 namespace srw {
@@ -9,6 +15,28 @@ namespace srw {
 /// Writes `content` to `path` atomically; throws std::runtime_error naming
 /// the path when it cannot.
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// The file every StagedDirectory puts in its directory: an existing output
+/// directory without it (and not empty) was not written by the workbench and
+/// is never replaced without `force`.
+constexpr const char* kOutputMarker = ".srw-output";
+
+/// Checks, before any work, that `path` can become an output directory: not
+/// empty, not the file-system root, its parent an existing writable
+/// directory, `path` itself absent, an empty directory, or a directory with
+/// the workbench's marker (anything else only with `force`; a regular file
+/// never). Throws std::invalid_argument (exit 2) naming `option` and the path.
+void checkOutputDirectory(const std::string& path, bool force, const std::string& option = "--output");
+
+/// The same for one output file: its parent an existing writable directory,
+/// `path` not a directory.
+void checkOutputFile(const std::string& path, const std::string& option);
+
+/// Removes every temporary output of this process not yet moved into place,
+/// and blocks any later commit (the process is about to end). Safe to call
+/// from a thread other than the one writing (it waits for a commit under
+/// way to finish, so an output is either the old or the new one).
+void abandonPendingOutputs();
 
 }  // namespace srw
 
@@ -19,6 +47,8 @@ namespace srw {
 /// final directory with it. Destroyed uncommitted, it removes the temporary.
 class StagedDirectory {
  public:
+  /// Creates the staging directory (with the marker file); call
+  /// checkOutputDirectory first to refuse a bad path before the work.
   explicit StagedDirectory(std::string final_path);
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
@@ -36,5 +66,35 @@ class StagedDirectory {
   std::string final_, staging_;
   bool committed_ = false;
 };
+
+/// A value about to be written is NaN or infinite: an internal failure
+/// (exit 3) naming the quantity, never a silent `null` or `inf`.
+class NonFiniteOutput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws NonFiniteOutput naming `what` and the JSON path of the first
+/// non-finite number in `value` (any nlohmann::json; templated so that core
+/// does not depend on the JSON library).
+template <typename Json>
+void requireFiniteJson(const Json& value, const std::string& what, const std::string& path = "") {
+  if (value.is_number_float()) {
+    const double number = value.template get<double>();
+    if (!(number - number == 0.0))
+      throw NonFiniteOutput(what + ": " + (path.empty() ? "the value" : path) + " is " + std::to_string(number) +
+                            " (not finite); nothing written");
+  } else if (value.is_object()) {
+    for (auto it = value.begin(); it != value.end(); ++it)
+      requireFiniteJson(it.value(), what, path.empty() ? it.key() : path + "." + it.key());
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i) requireFiniteJson(value[i], what, path + "[" + std::to_string(i) + "]");
+  }
+}
+
+/// Throws NonFiniteOutput naming `what`, the column (from the header line)
+/// and the row of the first field spelled inf or -inf in a CSV text.
+/// (`nan` is allowed: the history writer spells "not computed" so.)
+void requireFiniteCsv(const std::string& csv, const std::string& what);
 
 }  // namespace srw

@@ -41,6 +41,8 @@ function(srw_add_test_folder folder)
 endfunction()
 
 srw_add_test_folder(core srw_core)
+# The apps' shared contract (signals, output paths, bad input): runs them.
+srw_add_test_folder(apps srw_core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/collision/CMakeLists.txt)
   add_subdirectory(collision)
 endif()

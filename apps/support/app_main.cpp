@@ -1,12 +1,43 @@
 #include "apps/support/app_main.hpp"
 
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <iostream>
+#include <thread>
 
 #include "core/input_error.hpp"
+#include "core/output_file.hpp"
 
 namespace srw::apps {
 
+void installSignalCleanup() {
+  static bool installed = false;
+  if (installed) return;
+  installed = true;
+  // SIGINT and SIGTERM are blocked in every thread (threads inherit the
+  // mask; this runs before any is started) and taken by one thread with
+  // sigwait: it may then remove directories and files, which a signal
+  // handler may not (remove_all is not async-signal-safe).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::thread([signals] {
+    int signal_number = 0;
+    while (sigwait(&signals, &signal_number) != 0) {
+    }
+    abandonPendingOutputs();
+    const char message[] = "\ninterrupted: partial output removed\n";
+    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof message - 1);
+    ::_exit(128 + signal_number);
+  }).detach();
+}
+
 int runApp(const char* app_name, const std::function<int()>& body) {
+  installSignalCleanup();
   try {
     return body();
   } catch (const InputError& e) {

@@ -15,6 +15,12 @@ constexpr int kExitOutcome = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
+/// SIGINT and SIGTERM end the app cleanly: every staging directory and
+/// temporary file is removed (core/output_file.hpp), an output being moved
+/// into place is finished first, and the exit code is 128 + the signal
+/// number (130, 143). runApp installs it.
+void installSignalCleanup();
+
 /// Runs `body` and maps exceptions to messages on stderr and exit codes:
 /// srw::InputError, std::invalid_argument -> 2; anything else -> 3.
 int runApp(const char* app_name, const std::function<int()>& body);

@@ -22,6 +22,9 @@ json vectorJson(const VecX& v) {
 
 json gainsJson(const TrackingGains& gains) {
   auto matrix = [](const MatX& A) {
+    // No evaluation finished inside the wall-time budget: there are no gains
+    // (maxCoeff of an empty matrix would read nothing and crash).
+    if (A.size() == 0) return json(nullptr);
     const bool diagonal = (A - MatX(A.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
     if (diagonal) return json{{"diagonal", vectorJson(A.diagonal())}};
     json rows = json::array();

@@ -1,0 +1,133 @@
+// core/output_file: staged output directories (marker, replacement only of
+// the workbench's own output, nothing left on failure), the output-path
+// checks the apps run before any work, the non-finite guards, and the one
+// CSV table reader (core/csv_table.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "core/csv_table.hpp"
+#include "core/input_error.hpp"
+#include "core/output_file.hpp"
+#include "tests/support/run_command.hpp"
+#include "tests/support/temporary_directory.hpp"
+
+namespace srw {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(StagedDirectory, CommitsWithTheMarkerAndReplacesOnlyAfterCompletion) {
+  const testing::TemporaryDirectory dir("staged");
+  const std::string out = (fs::path(dir.path()) / "out").string();
+  {
+    StagedDirectory staged(out);
+    writeFileAtomically(staged.file("a.txt"), "first\n");
+    EXPECT_FALSE(fs::exists(out));  // nothing visible before the commit
+    staged.commit();
+  }
+  EXPECT_TRUE(fs::exists(fs::path(out) / kOutputMarker));
+  EXPECT_EQ(testing::readFile(fs::path(out) / "a.txt"), "first\n");
+  {
+    StagedDirectory staged(out);
+    writeFileAtomically(staged.file("b.txt"), "second\n");
+    // Abandoned (an exception, say): the earlier output stays as it was.
+  }
+  EXPECT_EQ(testing::readFile(fs::path(out) / "a.txt"), "first\n");
+  EXPECT_FALSE(fs::exists(fs::path(out) / "b.txt"));
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename(), "out") << "left behind: " << entry.path();
+}
+
+TEST(OutputPaths, RefusedBeforeAnyWork) {
+  const testing::TemporaryDirectory dir("output_paths");
+  auto refused = [](const std::string& path, bool force, const std::string& words) {
+    try {
+      checkOutputDirectory(path, force);
+      ADD_FAILURE() << path << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  refused("", false, "empty path");
+  refused("/", true, "refusing to replace /");
+  refused("//", true, "refusing to replace /");
+  refused((fs::path(dir.path()) / "missing" / "out").string(), false, "does not exist");
+  std::ofstream(fs::path(dir.path()) / "file") << "x";
+  refused((fs::path(dir.path()) / "file").string(), true, "not a directory");
+  fs::create_directories(fs::path(dir.path()) / "theirs");
+  std::ofstream(fs::path(dir.path()) / "theirs" / "notes.txt") << "x";
+  refused((fs::path(dir.path()) / "theirs").string(), false, "--force");
+  EXPECT_NO_THROW(checkOutputDirectory((fs::path(dir.path()) / "theirs").string(), true));
+  fs::create_directories(fs::path(dir.path()) / "empty");
+  EXPECT_NO_THROW(checkOutputDirectory((fs::path(dir.path()) / "empty").string(), false));
+  EXPECT_NO_THROW(checkOutputDirectory((fs::path(dir.path()) / "new").string(), false));
+  fs::create_directories(fs::path(dir.path()) / "ours");
+  std::ofstream(fs::path(dir.path()) / "ours" / kOutputMarker) << "x";
+  std::ofstream(fs::path(dir.path()) / "ours" / "history.csv") << "x";
+  EXPECT_NO_THROW(checkOutputDirectory((fs::path(dir.path()) / "ours").string(), false));
+  EXPECT_THROW(checkOutputFile(dir.path(), "--export-mjcf"), std::invalid_argument);
+  EXPECT_THROW(checkOutputFile((fs::path(dir.path()) / "missing" / "x.xml").string(), "--export-mjcf"), std::invalid_argument);
+  EXPECT_NO_THROW(checkOutputFile((fs::path(dir.path()) / "x.xml").string(), "--export-mjcf"));
+}
+
+TEST(NonFiniteOutput, JsonNamesThePathOfTheFirstNonFiniteNumber) {
+  nlohmann::json value = {{"kinetic_energy", 1.0}, {"Q_N", {0.0, 1.0, 2.0}}};
+  EXPECT_NO_THROW(requireFiniteJson(value, "evaluation"));
+  value["Q_N"][2] = std::numeric_limits<double>::infinity();
+  try {
+    requireFiniteJson(value, "evaluation");
+    ADD_FAILURE() << "inf accepted";
+  } catch (const NonFiniteOutput& e) {
+    EXPECT_NE(std::string(e.what()).find("Q_N[2]"), std::string::npos) << e.what();
+  }
+  value["Q_N"][2] = 2.0;
+  value["kinetic_energy"] = std::nan("");
+  EXPECT_THROW(requireFiniteJson(value, "evaluation"), NonFiniteOutput);
+}
+
+TEST(NonFiniteOutput, CsvWritesRefuseInfinityNamingColumnAndRow) {
+  const testing::TemporaryDirectory dir("finite_csv");
+  const std::string file = (fs::path(dir.path()) / "history.csv").string();
+  try {
+    writeFileAtomically(file, "time_s,V,x\n0,1,2\n0.01,inf,3\n");
+    ADD_FAILURE() << "inf written";
+  } catch (const NonFiniteOutput& e) {
+    EXPECT_NE(std::string(e.what()).find("V at data row 2"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_THROW(writeFileAtomically(file, "a,b\n1,-inf\n"), NonFiniteOutput);
+  // `nan` is the history's spelling of "not computed" (e.g. momenta skipped).
+  EXPECT_NO_THROW(writeFileAtomically(file, "a,b\n1,nan\n"));
+}
+
+TEST(CsvTable, OneReaderForTrailingCommasCommentsAndRangeErrors) {
+  const CsvTable table = parseCsvTable("# comment\n\ntime, a ,b\n0,1,2\n# another\n1,3,4\n", "t.csv");
+  ASSERT_EQ(table.header.fields, (std::vector<std::string>{"time", "a", "b"}));
+  EXPECT_EQ(table.header.line, 3);
+  ASSERT_EQ(table.rows.size(), 2u);
+  EXPECT_EQ(table.rows[1].line, 6);
+  EXPECT_EQ(csvNumber(table, table.rows[1], 2), 4.0);
+  // A trailing comma is a trailing empty field: the row has 4 fields, not 3.
+  EXPECT_THROW(parseCsvTable("a,b,c\n1,2,3,\n", "t.csv"), InputError);
+  const CsvTable bad = parseCsvTable("a,b\n1e400,nan\n1,\n", "t.csv");
+  auto message = [&](std::size_t row, std::size_t column) {
+    try {
+      csvNumber(bad, bad.rows[row], column);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message(0, 0).find("overflows"), std::string::npos) << message(0, 0);
+  EXPECT_NE(message(0, 1).find("finite"), std::string::npos) << message(0, 1);
+  EXPECT_NE(message(1, 1).find("expected a finite number"), std::string::npos) << message(1, 1);
+  EXPECT_NE(message(0, 0).find("line 2, column 'a'"), std::string::npos) << message(0, 0);
+}
+
+}  // namespace
+}  // namespace srw
