@@ -59,15 +59,17 @@ CsvTable parseCsvTable(const std::string& text, const std::string& source) {
   return table;
 }
 
-CsvTable readCsvTable(const std::string& file_name) {
+std::string readInputText(const std::string& file_name) {
   std::error_code error;
   if (std::filesystem::is_directory(file_name, error)) throw InputError(file_name, "", "is a directory, not a file");
   std::ifstream in(file_name, std::ios::binary);
   if (!in) throw InputError(file_name, "", "cannot open the file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parseCsvTable(text.str(), file_name);
+  return text.str();
 }
+
+CsvTable readCsvTable(const std::string& file_name) { return parseCsvTable(readInputText(file_name), file_name); }
 
 double csvNumber(const CsvTable& table, const CsvRow& row, std::size_t column) {
   const std::string& field = row.fields.at(column);

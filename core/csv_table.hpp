@@ -28,7 +28,11 @@ struct CsvTable {
 /// number of fields (InputError naming the line otherwise).
 CsvTable parseCsvTable(const std::string& text, const std::string& source);
 
-/// Reads the file (InputError "cannot open", "is a directory") and parses it.
+/// The whole text of an input file; InputError "is a directory, not a file"
+/// or "cannot open the file".
+std::string readInputText(const std::string& file_name);
+
+/// Reads the file (readInputText) and parses it.
 CsvTable readCsvTable(const std::string& file_name);
 
 /// The number in field `column` of `row` (the column named from the header).

@@ -177,13 +177,7 @@ JointTrajectory parseJointTrajectoryCsv(const std::string& text, const std::stri
 }
 
 JointTrajectory readJointTrajectoryCsv(const std::string& file_name) {
-  std::error_code error;
-  if (std::filesystem::is_directory(file_name, error)) throw InputError(file_name, "", "is a directory, not a file");
-  std::ifstream in(file_name, std::ios::binary);
-  if (!in) throw InputError(file_name, "", "cannot open the trajectory file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseJointTrajectoryCsv(text.str(), file_name);
+  return parseJointTrajectoryCsv(readInputText(file_name), file_name);
 }
 
 std::string formatJointTrajectoryCsv(const JointTrajectory& trajectory) {

@@ -128,6 +128,13 @@ Case commandCase(const std::string& name, int exit_code, const std::string& mess
   return {name, exit_code, message, std::move(command)};
 }
 
+Case driftCase(const std::string& seconds, const std::string& message) {
+  return {"srmodel --drift " + seconds, 2, message, [=](const fs::path&, const std::string& out) {
+            return std::vector<std::string>{kApps + "/srmodel", kRobot, "--state", kState, "--drift", seconds,
+                                            "--output", out};
+          }};
+}
+
 std::vector<Case> cases() {
   const std::string drift_tail = "--quiet";
   std::vector<Case> c = {
@@ -240,26 +247,10 @@ std::vector<Case> cases() {
       knotCase("trajectory knot time .nan", "8.25,0,0,0,0,0,0,0,0,0", "nan,0,0,0,0,0,0,0,0,0",
                "column 'time': must be a finite number"),
       // Command lines and output paths.
-      commandCase("srmodel --drift nan", 2, "--drift: must be a positive finite number",
-                  [](const fs::path&, const std::string& out) {
-                    return std::vector<std::string>{kApps + "/srmodel", kRobot, "--state", kState, "--drift", "nan",
-                                                    "--output", out};
-                  }),
-      commandCase("srmodel --drift inf", 2, "--drift: must be a positive finite number",
-                  [](const fs::path&, const std::string& out) {
-                    return std::vector<std::string>{kApps + "/srmodel", kRobot, "--state", kState, "--drift", "inf",
-                                                    "--output", out};
-                  }),
-      commandCase("srmodel --drift 1e12", 2, "--drift: must be a positive finite number",
-                  [](const fs::path&, const std::string& out) {
-                    return std::vector<std::string>{kApps + "/srmodel", kRobot, "--state", kState, "--drift", "1e12",
-                                                    "--output", out};
-                  }),
-      commandCase("srmodel --drift 5000 (minutes; needs --allow-long-run)", 2, "--allow-long-run",
-                  [](const fs::path&, const std::string& out) {
-                    return std::vector<std::string>{kApps + "/srmodel", kRobot, "--state", kState, "--drift", "5000",
-                                                    "--output", out};
-                  }),
+      driftCase("nan", "--drift: must be a positive finite number"),
+      driftCase("inf", "--drift: must be a positive finite number"),
+      driftCase("1e12", "--drift: must be a positive finite number"),
+      driftCase("5000", "--allow-long-run"),
       commandCase("srmodel --export-mjcf a directory", 2, "--export-mjcf", [](const fs::path& dir, const std::string&) {
         return std::vector<std::string>{kApps + "/srmodel", kRobot, "--export-mjcf", dir.string()};
       }),
@@ -338,9 +329,15 @@ TEST(BadInputTable, EveryClassGetsItsExitCodeAndMessageAndLeavesNothing) {
     EXPECT_NE(run.err.find(entry.message), std::string::npos) << run.err;
     EXPECT_EQ(run.err.find("internal error"), std::string::npos) << run.err;
     EXPECT_FALSE(leftoversBeside(dir));
-    if (entry.exit_code == 2) EXPECT_FALSE(fs::exists(out)) << "output written on bad input";
-    if (fs::exists(dir / "mine")) EXPECT_EQ(testing::readFile(dir / "mine" / "thesis.tex"), "keep\n");
-    if (fs::exists(dir / "file")) EXPECT_EQ(testing::readFile(dir / "file"), "keep\n");
+    if (entry.exit_code == 2) {
+      EXPECT_FALSE(fs::exists(out)) << "output written on bad input";
+    }
+    if (fs::exists(dir / "mine")) {
+      EXPECT_EQ(testing::readFile(dir / "mine" / "thesis.tex"), "keep\n");
+    }
+    if (fs::exists(dir / "file")) {
+      EXPECT_EQ(testing::readFile(dir / "file"), "keep\n");
+    }
     std::string first = run.err.substr(0, run.err.find('\n'));
     for (std::size_t at = first.find(dir.string()); at != std::string::npos; at = first.find(dir.string()))
       first.replace(at, dir.string().size(), "DIR");
