@@ -49,9 +49,7 @@ Target loadTargetFile(const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
   // mass, com, inertia, handles: the capture extension (planning/), read there.
   root.allowOnly({"format", "name", "pose", "box", "mass", "com", "inertia", "handles"});
-  const YamlField format = root["format"];
-  if (format.string() != "srw-target/1")
-    format.fail("unsupported format '" + format.string() + "' (expected srw-target/1)");
+  checkFormat(root, "srw-target/1", FormatHeader::Required);
   return readTargetGeometry(root);
 }
 

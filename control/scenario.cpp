@@ -187,9 +187,7 @@ CommandShaping readCommandShaping(const YamlField& field) {
 GainsFile loadGainsFile(const Model& model, const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
   root.allowOnly({"format", "K", "Lambda", "shaping"});
-  if (auto format = root.optional("format"))
-    if (format->string() != "srw-gains/1")
-      format->fail("unsupported format '" + format->string() + "' (expected srw-gains/1)");
+  checkFormat(root, "srw-gains/1", FormatHeader::Optional);
   GainsFile file;
   file.gains = readGains(model, root);
   if (auto shaping = root.optional("shaping")) file.shaping = readCommandShaping(*shaping);
@@ -246,9 +244,7 @@ LoadedScenario loadScenarioFile(const std::string& file_name) {
   // `tuning` is srtune's section (control/tuning/tuning_settings.hpp); the executor ignores it.
   root.allowOnly({"format", "name", "description", "robot", "initial_state", "reference", "controller", "simulation",
                   "analysis", "tuning"});
-  const YamlField format = root["format"];
-  if (format.string() != "srw-scenario/1")
-    format.fail("unsupported format '" + format.string() + "' (expected srw-scenario/1)");
+  checkFormat(root, "srw-scenario/1", FormatHeader::Required);
 
   LoadedScenario loaded;
   Scenario& scenario = loaded.scenario;

@@ -179,9 +179,7 @@ Mat3 centralInertia(double mass, const Vec3& p_LCm, const Mat3& I, bool about_or
 Model loadRobotFile(const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
   root.allowOnly({"format", "name", "base", "arms"});
-  if (auto format = root.optional("format"))
-    if (format->string() != "srw-robot/1")
-      format->fail("unsupported format '" + format->string() + "' (expected srw-robot/1)");
+  checkFormat(root, "srw-robot/1", FormatHeader::Optional);
 
   Model model;
   model.source = file_name;

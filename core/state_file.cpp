@@ -88,9 +88,7 @@ RobotState readRobotState(const Model& model, const YamlField& map) {
 RobotState loadStateFile(const Model& model, const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
   root.allowOnly({"format", "base", "joints"});
-  if (auto format = root.optional("format"))
-    if (format->string() != "srw-state/1")
-      format->fail("unsupported format '" + format->string() + "' (expected srw-state/1)");
+  checkFormat(root, "srw-state/1", FormatHeader::Optional);
   return readRobotState(model, root);
 }
 

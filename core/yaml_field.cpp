@@ -155,6 +155,13 @@ void YamlField::allowOnly(std::initializer_list<const char*> allowed) const {
   }
 }
 
+void checkFormat(const YamlField& root, const std::string& expected, FormatHeader header) {
+  if (header == FormatHeader::Optional && !root.has("format")) return;
+  const YamlField format = root["format"];
+  if (format.string() != expected)
+    format.fail("unsupported format '" + format.string() + "' (expected " + expected + ")");
+}
+
 YamlField loadYamlFile(const std::string& file_name) {
   auto file = std::make_shared<const std::string>(file_name);
   std::error_code error;

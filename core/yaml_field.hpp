@@ -60,6 +60,13 @@ class YamlField {
   std::shared_ptr<const std::string> file_;
 };
 
+/// Whether a format may omit its `format:` header (older files did).
+enum class FormatHeader { Optional, Required };
+
+/// The one format-header check: `format` at the top of `root` must be
+/// `expected` (e.g. "srw-robot/1"); InputError naming the field otherwise.
+void checkFormat(const YamlField& root, const std::string& expected, FormatHeader header);
+
 /// Parses a YAML file; throws InputError when it cannot be read or parsed.
 YamlField loadYamlFile(const std::string& file_name);
 

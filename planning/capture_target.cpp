@@ -65,9 +65,7 @@ Vec3 CaptureTarget::approachDirection(const Handle& handle) const {
 CaptureTarget loadCaptureTarget(const Model& model, const std::string& file_name) {
   const YamlField root = loadYamlFile(file_name);
   root.allowOnly({"format", "name", "pose", "box", "mass", "com", "inertia", "handles"});
-  const YamlField format = root["format"];
-  if (format.string() != "srw-target/1")
-    format.fail("unsupported format '" + format.string() + "' (expected srw-target/1)");
+  checkFormat(root, "srw-target/1", FormatHeader::Required);
 
   CaptureTarget target;
   target.geometry = readTargetGeometry(root);

@@ -112,9 +112,7 @@ TuningSettings readTuningSettings(const Model& model, const YamlField& root) {
   TuningSettings s;
   if (!root.node().IsMap()) root.fail("expected a map (srw-tuning/1)");
   root.allowOnly({"format", "description", "parameters", "bounds", "objective", "search", "robust", "bound"});
-  if (auto format = root.optional("format"))
-    if (format->string() != "srw-tuning/1")
-      format->fail("unsupported format '" + format->string() + "' (expected srw-tuning/1)");
+  checkFormat(root, "srw-tuning/1", FormatHeader::Optional);
   if (auto parameters = root.optional("parameters")) {
     parameters->allowOnly({"K", "Lambda", "shaping"});
     if (auto k = parameters->optional("K")) s.K = readFreedom(*k, true);
