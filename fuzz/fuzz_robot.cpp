@@ -1,0 +1,8 @@
+// libFuzzer target: robot files (srw-robot/1, core/robot_file.hpp).
+#include "fuzz/fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace srw;
+  const std::string file = fuzz::writeInput(data, size, "input.yaml");
+  return fuzz::expectOnlyInputErrors([&] { loadRobotFile(file); });
+}
