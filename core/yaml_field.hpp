@@ -44,6 +44,11 @@ class YamlField {
   /// A sequence of finite numbers; with expected_size >= 0 its length is checked.
   std::vector<double> numbers(int expected_size = -1) const;
   Vec3 vec3() const;
+  /// A finite number in [min, max]; the message names the limits and
+  /// `unit` (see core/input_bounds.hpp for the workbench's limits).
+  double numberWithin(double min, double max, const char* unit) const;
+  /// Three numbers each with |v_i| <= max_abs.
+  Vec3 vec3Within(double max_abs, const char* unit) const;
   /// Throws on any key not in `allowed` (catches typos early).
   void allowOnly(std::initializer_list<const char*> allowed) const;
 
@@ -54,6 +59,13 @@ class YamlField {
   std::string path_;
   std::shared_ptr<const std::string> file_;
 };
+
+/// Whether a format may omit its `format:` header (older files did).
+enum class FormatHeader { Optional, Required };
+
+/// The one format-header check: `format` at the top of `root` must be
+/// `expected` (e.g. "srw-robot/1"); InputError naming the field otherwise.
+void checkFormat(const YamlField& root, const std::string& expected, FormatHeader header);
 
 /// Parses a YAML file; throws InputError when it cannot be read or parsed.
 YamlField loadYamlFile(const std::string& file_name);

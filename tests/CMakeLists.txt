@@ -47,6 +47,8 @@ endfunction()
 
 # urdfdom: the export tests parse the URDF with the parser ROS tools use.
 srw_add_test_folder(core srw_core urdfdom::urdfdom_model)
+# The apps' shared contract (signals, output paths, bad input): runs them.
+srw_add_test_folder(apps srw_core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/collision/CMakeLists.txt)
   add_subdirectory(collision)
 endif()
