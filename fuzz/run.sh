@@ -3,7 +3,8 @@
 # tests/data/ (the valid files and the hand-made bad ones). A crash, a
 # sanitizer finding, a leak, an exception other than InputError or
 # std::invalid_argument, a 10 s input or 2 GB of memory fails the run; the
-# reproducer is left in BUILD/fuzz-artifacts/.
+# reproducer is left in BUILD/fuzz-artifacts/. The mutation sequence is seeded
+# (FUZZ_SEED, default 1) so a run repeats; another seed explores elsewhere.
 #   fuzz/run.sh BUILD SECONDS [TARGET...]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -35,7 +36,7 @@ for target in "${targets[@]}"; do
   log="$build/fuzz-artifacts/$target.log"
   echo "fuzz: $target for ${seconds} s ($(ls "$corpus" | wc -l) corpus files)"
   if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$build/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    "$build/fuzz/fuzz_$target" "$corpus" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$build/fuzz-artifacts/$target-" -print_final_stats=1 > "$log" 2>&1; then
     grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$log" | sed "s/^/fuzz: $target: /"
   else
