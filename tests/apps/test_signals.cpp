@@ -127,11 +127,13 @@ TEST(Signals, SrexecKilledAnywhereLeavesNothingAndTheOldOutputIntact) {
   EXPECT_GE(interrupted, 3);
 }
 
+// A 300 s drift (seconds of work on an idle machine, within the 600 s budget):
+// a 20 s one finished before most kills where the machine was fast.
 TEST(Signals, SrmodelDriftKilledAnywhereLeavesNothing) {
   const testing::TemporaryDirectory dir("signals_srmodel");
   const fs::path out = fs::path(dir.path()) / "out";
   const int interrupted = killBattery({kApps + "/srmodel", kData + "/robots/he2013.yaml", "--state",
-                                       kData + "/states/paper_initial.yaml", "--drift", "20", "--output",
+                                       kData + "/states/paper_initial.yaml", "--drift", "300", "--output",
                                        out.string(), "--quiet"},
                                       out, "drift.csv", 12, 4, 1.5);
   EXPECT_GE(interrupted, 2);

@@ -82,7 +82,7 @@ TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSr
   // (an evaluation budget, so the run repeats: the clock must not bind even
   // on a loaded machine).
   tuning.replace(tuning.find("max_evaluations: 1600"), 21,
-                 "max_evaluations: " + std::to_string(documented::kSrtuneTestEvaluations));
+                 "max_evaluations: " + std::to_string(documented::kSrtuneTestBudget));
   tuning.replace(tuning.find("max_wall_time: 600"), 18, "max_wall_time: 900");
   const std::string tuning_file = write("tuning.yaml", tuning);
   const fs::path output = directory_ / "tuned";
