@@ -12,6 +12,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -65,6 +66,25 @@ Outcome runAndKill(const std::vector<std::string>& command, const Kill& kill) {
   return outcome;
 }
 
+// Wall time of one complete run of `command` [s].
+double completeRunTime(const std::vector<std::string>& command) {
+  std::vector<char*> argv;
+  for (const std::string& word : command) argv.push_back(const_cast<char*>(word.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  const auto began = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return 0.0;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+}
+
 // The output of an earlier run: the workbench's marker and a sentinel.
 void makeEarlierOutput(const fs::path& dir) {
   fs::remove_all(dir);
@@ -85,12 +105,16 @@ std::vector<std::string> leftovers(const fs::path& parent) {
 }
 
 // Kills `command` (its output directory `output`) `count` times at seeded
-// moments in [0.05, max_delay] s, alternating SIGINT and SIGTERM; returns
-// how many kills arrived while the app was still running.
+// moments in [0.05 s, min(max_delay, 0.8 T)], T the wall time of a complete
+// run measured first (so the kills land inside the run on a fast machine and
+// a slow one alike), alternating SIGINT and SIGTERM; returns how many kills
+// arrived while the app was still running.
 int killBattery(const std::vector<std::string>& command, const fs::path& output, const std::string& new_file,
                 unsigned seed, int count, double max_delay) {
+  makeEarlierOutput(output);
+  const double complete = completeRunTime(command);
   std::mt19937 random(seed);
-  std::uniform_real_distribution<double> moment(0.05, max_delay);
+  std::uniform_real_distribution<double> moment(0.05, std::max(0.06, std::min(max_delay, 0.8 * complete)));
   int interrupted = 0;
   for (int i = 0; i < count; ++i) {
     makeEarlierOutput(output);
@@ -127,13 +151,11 @@ TEST(Signals, SrexecKilledAnywhereLeavesNothingAndTheOldOutputIntact) {
   EXPECT_GE(interrupted, 3);
 }
 
-// A 300 s drift (seconds of work on an idle machine, within the 600 s budget):
-// a 20 s one finished before most kills where the machine was fast.
 TEST(Signals, SrmodelDriftKilledAnywhereLeavesNothing) {
   const testing::TemporaryDirectory dir("signals_srmodel");
   const fs::path out = fs::path(dir.path()) / "out";
   const int interrupted = killBattery({kApps + "/srmodel", kData + "/robots/he2013.yaml", "--state",
-                                       kData + "/states/paper_initial.yaml", "--drift", "300", "--output",
+                                       kData + "/states/paper_initial.yaml", "--drift", "20", "--output",
                                        out.string(), "--quiet"},
                                       out, "drift.csv", 12, 4, 1.5);
   EXPECT_GE(interrupted, 2);
