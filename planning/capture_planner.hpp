@@ -83,7 +83,6 @@ struct CapturePlannerOptions {
   double torque_safety = 0.6;    ///< fraction of the torque limits the plan may use
   double duration = 0.0;         ///< [s]; 0: from the path and the rate limits
   double approach_speed = 0.05;  ///< nominal tool speed on the approach [m/s]
-  int ik_seeds = 10;             ///< unused by the goal stage since it enumerates the grasp sets (kept for callers)
   GraspSetOptions grasp_set;     ///< the grasp sets' grid, seeds and score weights
   int combinations = 32;         ///< best combinations of the arms' postures tried in turn
   /// [m] a tool may touch its target at the grasp, not sink into it deeper
