@@ -43,7 +43,8 @@ struct Outcome {
   int term_signal = 0;
 };
 
-Outcome runAndKill(const std::vector<std::string>& command, const Kill& kill) {
+// Starts `command` with its output discarded; 0 when it cannot be started.
+pid_t spawnQuietly(const std::vector<std::string>& command) {
   std::vector<char*> argv;
   for (const std::string& word : command) argv.push_back(const_cast<char*>(word.c_str()));
   argv.push_back(nullptr);
@@ -54,8 +55,13 @@ Outcome runAndKill(const std::vector<std::string>& command, const Kill& kill) {
   pid_t pid = 0;
   const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  return spawned == 0 ? pid : 0;
+}
+
+Outcome runAndKill(const std::vector<std::string>& command, const Kill& kill) {
+  const pid_t pid = spawnQuietly(command);
   Outcome outcome;
-  if (spawned != 0) return outcome;
+  if (pid == 0) return outcome;
   std::this_thread::sleep_for(std::chrono::duration<double>(kill.delay));
   ::kill(pid, kill.signal_number);
   int status = 0;
@@ -68,18 +74,9 @@ Outcome runAndKill(const std::vector<std::string>& command, const Kill& kill) {
 
 // Wall time of one complete run of `command` [s].
 double completeRunTime(const std::vector<std::string>& command) {
-  std::vector<char*> argv;
-  for (const std::string& word : command) argv.push_back(const_cast<char*>(word.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   const auto began = std::chrono::steady_clock::now();
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return 0.0;
+  const pid_t pid = spawnQuietly(command);
+  if (pid == 0) return 0.0;
   int status = 0;
   waitpid(pid, &status, 0);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
