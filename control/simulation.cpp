@@ -499,6 +499,11 @@ SimulationResult simulate(const Model& model, const Scenario& scenario, const Ru
       }
       result.end_time = t;
       if (options.progress) options.progress(t);
+      if (full && options.monitor &&
+          options.monitor(t, y.head(model.nq), y.segment(model.nq, model.nv), loop.applied_, Vec3(y.tail<3>()))) {
+        result.stopped_by_monitor = true;
+        break;
+      }
       if (k == steps) break;
 
       // Advance the plant to the next instant, the torque held. A state that
@@ -541,6 +546,10 @@ SimulationResult simulate(const Model& model, const Scenario& scenario, const Ru
     result.message = std::string(error.what()) + " (t = " + std::to_string(t) + " s)";
   }
 
+  if (full) {
+    result.final_q = y.head(model.nq);
+    result.final_u = y.segment(model.nq, model.nv);
+  }
   const long completed_intervals = std::max(1L, std::min(k, steps));
   result.max_final_error = 0.0;
   result.settling_time = 0.0;

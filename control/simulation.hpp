@@ -149,6 +149,15 @@ struct RunOptions {
   bool conservation_checks = true;
   /// Called at every control instant with the simulated time; keep it cheap.
   std::function<void(double time)> progress;
+  /// Full plant only: called at every control instant, after the record,
+  /// with the plant's state (q, u of the robot), the torques [T_B; tau]
+  /// applied from this instant on and the external angular impulse so far
+  /// (integral of R_IB T_B dt, in I). Returning true ends the run there (status
+  /// Completed, end_time = t): how a phase that follows waits for an event
+  /// (the capture scenario's grasp closing when the tools reach their handles).
+  std::function<bool(double time, const ConstVectorRef& q, const ConstVectorRef& u, const VecX& applied,
+                     const Vec3& angular_impulse)>
+      monitor;
 };
 
 /// One recorded instant (a control instant, every output interval).
@@ -189,6 +198,10 @@ struct SimulationResult {
   Status status = Status::Completed;
   std::string message;
   double end_time = 0.0;  ///< [s]
+  bool stopped_by_monitor = false;  ///< RunOptions::monitor ended the run at end_time
+  /// Full plant: the robot's state (q, u) at end_time, for a phase that
+  /// continues from it (empty for the control-model plant).
+  VecX final_q, final_u;
 
   std::vector<HistorySample> history;
   std::vector<CoordinateSummary> coordinates;  ///< Theta order
