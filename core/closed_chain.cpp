@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include <algorithm>
@@ -480,6 +481,15 @@ ImpulseResult captureImpulse(const ClosedChainModel& model, ClosedChainData& dat
   factorMassMatrix(robot, data.robot);
   nonlinearEffects(robot, data.robot, q.head(robot.nq), u.head(robot.nv));
   weldKinematicsFromRobot(model, data, q, u);
+  // The tool's linear rows at the grasp point G (the tool's material point
+  // there, v_E + w_E x (p_G - p_E)) rather than at its own point E: the
+  // impulse pair then acts at one point and is internal even when the tool
+  // is still a few millimetres off its handle. Identical when e_p = 0.
+  const int nr = robot.nv;
+  for (int row = 0; row < model.nc; row += 6) {
+    const Mat3 offset = skew(-data.error.segment<3>(row));
+    data.J.block(row, 0, 3, nr) -= offset * data.J.block(row + 3, 0, 3, nr);
+  }
   schurComplement(model, data);
   const SchurSolve solve(data.S, singular_tolerance);
   const VecX approach = data.J * u;
@@ -489,6 +499,40 @@ ImpulseResult captureImpulse(const ClosedChainModel& model, ClosedChainData& dat
   result.status = solve.status();
   u += result.delta_u;
   return result;
+}
+
+}  // namespace srw
+
+namespace srw {
+
+void restoreMomentum(const ClosedChainModel& model, ClosedChainData& data, const ConstVectorRef& q,
+                     Eigen::Ref<VecX> u, const Momentum& momentum) {
+  const Momentum now = closedChainMomentum(model, data, q, u);
+  const Vec3 c = now.com;
+  const Vec3 p_IB = q.head<3>();
+  const Mat3 R_IB = quaternionRotation(q.segment<4>(3));
+  const FreeBodyState target = targetState(model, q, u);
+  const int t = model.targetVelocityIndex();
+  // Speeds of the whole system turning rigidly with the twist xi = [v; w]
+  // about c (v the velocity of the point c, w in I): the joints still.
+  const auto rigid = [&](const Vec6& xi) {
+    VecX du = VecX::Zero(model.nv);
+    du.head<3>() = xi.head<3>() + xi.tail<3>().cross(p_IB - c);
+    du.segment<3>(3) = R_IB.transpose() * xi.tail<3>();
+    du.segment<3>(t) = xi.head<3>() + xi.tail<3>().cross(target.p_ICm - c);
+    du.segment<3>(t + 3) = target.R_IT.transpose() * xi.tail<3>();
+    return du;
+  };
+  // Momentum is linear in u at fixed q: its map over the rigid twists,
+  // column by column ([m 1, 0; 0, I_c], up to rounding).
+  Eigen::Matrix<double, 6, 6> H;
+  for (int k = 0; k < 6; ++k) {
+    const Momentum column = closedChainMomentum(model, data, q, rigid(Vec6::Unit(k)));
+    H.col(k) << column.linear, column.angular_about_com;
+  }
+  Vec6 deficit;
+  deficit << momentum.linear - now.linear, momentum.angular_about_com - now.angular_about_com;
+  u += rigid(H.partialPivLu().solve(deficit));
 }
 
 }  // namespace srw

@@ -170,6 +170,17 @@ struct ProjectionResult {
 ProjectionResult projectClosedChainState(const ClosedChainModel& model, ClosedChainData& data, Eigen::Ref<VecX> q,
                                          Eigen::Ref<VecX> u, double tolerance = 1e-13, int max_iterations = 10);
 
+/// Gives (q, u) the momentum `momentum` (linear, and angular about the
+/// system's centre of mass, in I) by adding to u the rigid motion of the
+/// whole system (every body the same twist about the centre of mass, joints
+/// still: a motion every weld allows), the smallest change of u in the
+/// kinetic-energy metric that does it. For after a projection that moved q
+/// at fixed u by more than rounding (a grasp closing a millimetre gap),
+/// which changes the momentum by O(|dq| |u|); the welds' own impulses and
+/// velocity projection conserve it already.
+void restoreMomentum(const ClosedChainModel& model, ClosedChainData& data, const ConstVectorRef& q,
+                     Eigen::Ref<VecX> u, const Momentum& momentum);
+
 /// Kinetic energy of robot and target [J].
 double closedChainKineticEnergy(const ClosedChainModel& model, ClosedChainData& data, const ConstVectorRef& q,
                                 const ConstVectorRef& u);
@@ -215,7 +226,10 @@ ImpulseResult rigidImpulse(const MatX& M, const MatX& J, const ConstVectorRef& u
                            double singular_tolerance = 1e-10);
 
 /// The capture impulse of the welds of `model` at (q, u), on the tree's
-/// factor (same result as rigidImpulse with the closed-chain M and J).
+/// factor (same result as rigidImpulse with the closed-chain M and J when
+/// the tools are on their handles). With a tool still off its handle the
+/// tool's linear rows are taken at the grasp point (the tool's material
+/// point there), so the impulse stays internal: momentum is unchanged.
 /// u is overwritten with the post-capture speeds. impulse is per weld,
 /// the tool's impulse on the target is -impulse_i (like lambda).
 ImpulseResult captureImpulse(const ClosedChainModel& model, ClosedChainData& data, const ConstVectorRef& q,
