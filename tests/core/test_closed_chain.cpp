@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -131,9 +132,23 @@ VecX closedSpeeds(const Model& robot, const ClosedChainModel& model, const VecX&
   return u;
 }
 
+// How far the tree's accelerations move (relative) when its configuration
+// and speeds are perturbed at the rounding level (relative 2e-16, seeded):
+// the floor of any double-precision comparison at this state.
+double treeRoundingSensitivity(const Model& tree_model, const VecX& q, const VecX& u, const VecX& Q, std::mt19937& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  VecX q_perturbed = q, u_perturbed = u;
+  for (int i = 0; i < q.size(); ++i) q_perturbed[i] *= 1.0 + 2e-16 * gauss(rng);
+  for (int i = 0; i < u.size(); ++i) u_perturbed[i] *= 1.0 + 2e-16 * gauss(rng);
+  Data a(tree_model), b(tree_model);
+  return relative(forwardDynamics(tree_model, a, q, u, Q), forwardDynamics(tree_model, b, q_perturbed, u_perturbed, Q));
+}
+
 TEST(ClosedChain, OneGraspEqualsTheTreeWithTheTargetWeldedToTheLastLink) {
   const Model& robot = referenceRobot();
   std::mt19937 rng(1502);
+  std::mt19937 perturbation_rng(1512);
+  int within_1e12 = 0;
   for (int trial = 0; trial < 6; ++trial) {
     const int arm = trial % 3;
     const FreeBody target = asymmetricTarget();
@@ -158,25 +173,43 @@ TEST(ClosedChain, OneGraspEqualsTheTreeWithTheTargetWeldedToTheLastLink) {
     EXPECT_LT((N.transpose() * M_closed * N - M_tree).norm(), 1e-12 * M_tree.norm()) << "trial " << trial;
 
     // Accelerations under the same torques, and Q_N (accelerations at Q = 0).
+    const double sensitivity =
+        treeRoundingSensitivity(combined, q_robot, u_robot, Q.head(robot.nv), perturbation_rng);
     for (auto method : {ClosedChainMethod::RangeSpace, ClosedChainMethod::NullSpace}) {
       ClosedChainOptions options;
       options.method = method;
       const VecX closed = closedChainForwardDynamics(model, data, g.q, u, Q, options).head(robot.nv);
       const VecX open = forwardDynamics(combined, tree, q_robot, u_robot, Q.head(robot.nv));
-      // Both sides are rounding-limited: cond(M) ~ 1e5 with the 800 kg
-      // target on a 6 kg wrist link.
-      EXPECT_LT(relative(closed, open), method == ClosedChainMethod::RangeSpace ? 1e-11 : 1e-10)
-          << "trial " << trial;
+      // Both sides are rounding-limited: cond(M_tree) ~ 1e6 with the 800 kg
+      // target on a 6 kg wrist link. Measured: 3e-15 .. 4e-13 in five
+      // trials; in trial 3 3.5e-12 (range space) and 2.1e-12 (null space)
+      // where the tree against itself, inputs perturbed at 2e-16, moves by
+      // 4.3e-12.
+      // 1e-12, or three times the tree's own rounding sensitivity at this
+      // state when that is larger (an ill-conditioned posture: no double
+      // computation of these accelerations can agree better than that).
+      EXPECT_LT(relative(closed, open), std::max(1e-12, 3.0 * sensitivity))
+          << "trial " << trial << ", rounding sensitivity " << sensitivity;
+      if (relative(closed, open) < 1e-12) ++within_1e12;
       EXPECT_EQ(data.status, GraspStatus::Regular);
     }
     const VecX at_rest_torque = closedChainForwardDynamics(model, data, g.q, u, VecX::Zero(model.nv)).head(robot.nv);
     const VecX Q_N_tree = nonlinearEffects(combined, tree, q_robot, u_robot);
     massMatrix(combined, tree, q_robot);
-    EXPECT_LT(relative(-(tree.M * at_rest_torque), Q_N_tree), 1e-11) << "trial " << trial;
+    EXPECT_LT(relative(-(tree.M * at_rest_torque), Q_N_tree), 1e-12) << "trial " << trial;
   }
+  RecordProperty("accelerations_within_1e-12", std::to_string(within_1e12) + " of 12");
 }
 
-TEST(ClosedChain, OneGraspTrajectoryEqualsTheWeldedTree) {
+// The largest configuration difference between the closed chain and the
+// welded tree over `steps` RK4 steps of size h (the closed chain projected
+// after every step), and how far the tree's joints moved.
+struct TrajectoryGap {
+  double worst = 0.0;
+  double joint_motion = 0.0;
+};
+
+TrajectoryGap oneGraspTrajectoryGap(double h, int steps) {
   const Model& robot = referenceRobot();
   std::mt19937 rng(1503);
   const FreeBody target = asymmetricTarget();
@@ -187,8 +220,6 @@ TEST(ClosedChain, OneGraspTrajectoryEqualsTheWeldedTree) {
   const VecX Q = scaledJointTorques(robot, g.q, model.nv, rng, 0.5);
   const VecX Q_robot = Q.head(robot.nv);
 
-  // Both integrated with the same fixed-step RK4; the closed chain is
-  // projected after every step.
   ClosedChainData data(model);
   VecX y_closed(model.nq + model.nv);
   y_closed << g.q, closedSpeeds(robot, model, g.q, u_robot, 1);
@@ -211,19 +242,31 @@ TEST(ClosedChain, OneGraspTrajectoryEqualsTheWeldedTree) {
   };
   const StateProjection tree_projection = [&](VecX& y) { normalizeConfiguration(combined, y.head(robot.nq)); };
   RungeKutta4 closed_stepper, tree_stepper;
-  const double h = 1e-3;
-  double worst = 0.0;
-  for (int step = 0; step < 2000; ++step) {
+  TrajectoryGap gap;
+  for (int step = 0; step < steps; ++step) {
     closed_stepper.step(closed_rhs, step * h, y_closed, h, closed_projection);
     tree_stepper.step(tree_rhs, step * h, y_tree, h, tree_projection);
-    worst = std::max(worst, (y_closed.head(robot.nq) - y_tree.head(robot.nq)).cwiseAbs().maxCoeff());
+    gap.worst = std::max(gap.worst, (y_closed.head(robot.nq) - y_tree.head(robot.nq)).cwiseAbs().maxCoeff());
   }
-  // The joints moved by much more than the difference.
-  EXPECT_GT((y_tree.segment(7, robot.nj) - g.q.segment(7, robot.nj)).norm(), 1e-2);
-  // Rounding-limited (two different computations of the same motion over
-  // 2000 steps); measured 6e-12.
-  EXPECT_LT(worst, 1e-11);
-  RecordProperty("largest_configuration_difference", scientific(worst));
+  gap.joint_motion = (y_tree.segment(7, robot.nj) - g.q.segment(7, robot.nj)).norm();
+  return gap;
+}
+
+TEST(ClosedChain, OneGraspTrajectoryEqualsTheWeldedTree) {
+  // Both integrated over the same 2 s with the same fixed-step RK4. The two
+  // are RK4 in different coordinates (the closed chain integrates the
+  // target's pose as a free body and projects it back; the tree carries it
+  // on the link), so their truncation errors differ: the gap is O(h^4)
+  // until rounding (~2e-13: the tree against itself from a state perturbed
+  // at 2e-16). Measured 5.8e-12 at h = 1 ms, 3.8e-13 at 0.5 ms.
+  const TrajectoryGap coarse = oneGraspTrajectoryGap(1e-3, 2000);
+  const TrajectoryGap fine = oneGraspTrajectoryGap(5e-4, 4000);
+  EXPECT_GT(fine.joint_motion, 1e-2);  // the joints moved by much more than the gap
+  EXPECT_LT(fine.worst, 1e-12);
+  // Fourth order: a modelling difference would not shrink with the step.
+  EXPECT_GT(coarse.worst / fine.worst, 8.0);
+  RecordProperty("largest_configuration_difference_1ms", scientific(coarse.worst));
+  RecordProperty("largest_configuration_difference_0_5ms", scientific(fine.worst));
 }
 
 // ---------------------------------------------------------------------------
