@@ -39,6 +39,13 @@ struct CaptureDetumbleSettings {
   double capture_position_tolerance = 0.01;  ///< [m]
   double capture_rotation_tolerance = 0.02;  ///< [rad]
   double capture_velocity_tolerance = 0.2;   ///< [m/s] and [rad/s], relative tool-handle twist
+  /// 0: every grasp closes at the capture. > 0: the grasps close one by one
+  /// in the model's weld order, this long apart [s] (one arm, then two,
+  /// ...), each checked against the tolerances when it closes; the law
+  /// acts through the grasps closed so far (the open arms get their
+  /// velocity-product compensation only) and the base holds its attitude
+  /// of the first closing until the last grasp has closed.
+  double closing_interval = 0.0;
 };
 
 /// One recorded instant.
@@ -59,13 +66,26 @@ struct DetumbleSample {
   Vec3 angular_momentum = Vec3::Zero();  ///< about the system centre of mass [kg m^2/s]
   Vec3 angular_balance = Vec3::Zero();   ///< L(t) - L(0) - J(t)
   double kinetic_energy = 0.0;   ///< [J]
+  double grasp_gap = 0.0;        ///< before the capture: largest tool-handle distance [m]; 0 after
+};
+
+/// One closing: the welds closed together at that instant.
+struct GraspClosing {
+  double time = 0.0;                 ///< [s] since the capture
+  std::vector<int> arms;             ///< arm indices closed at this instant
+  int closed = 0;                    ///< grasps closed after it
+  double energy_lost = 0.0;          ///< [J] from the impulse (closed form)
+  double kinetic_energy_before = 0.0, kinetic_energy_after = 0.0;  ///< [J], measured
+  double linear_momentum_change = 0.0;   ///< |P_after - P_before| [kg m/s]
+  double angular_momentum_change = 0.0;  ///< [kg m^2/s]
 };
 
 struct CaptureReport {
+  std::vector<GraspClosing> closings;  ///< in time order (one when all close at once)
   std::vector<double> impulse_force;   ///< |linear part of the impulse| per weld [N s]
   std::vector<double> impulse_torque;  ///< |angular part| per weld [N m s]
-  double energy_lost = 0.0;            ///< [J]
-  double linear_momentum_change = 0.0;   ///< |P_after - P_before| [kg m/s]
+  double energy_lost = 0.0;            ///< [J], over all closings
+  double linear_momentum_change = 0.0;   ///< largest of the closings' [kg m/s]
   double angular_momentum_change = 0.0;  ///< [kg m^2/s]
   std::vector<double> position_gap;    ///< tool-handle distance per weld at closing [m]
   std::vector<double> rotation_gap;    ///< [rad]

@@ -76,5 +76,71 @@ TEST(CaptureDetumble, GraspFarFromItsHandleDoesNotClose) {
   EXPECT_THROW(captureAndDetumble(fast_model, fast.q, fast.u, CaptureDetumbleSettings{}), std::invalid_argument);
 }
 
+
+TEST(CaptureDetumble, GraspsClosingOneByOneConserveMomentumThroughEachClosing) {
+  // One arm, then two, then three, 0.1 s apart, on a slowly tumbling cube:
+  // each closing is an internal impulse of the grasps closed so far.
+  const Model& robot = testing::referenceRobot();
+  std::mt19937 rng(1542);
+  const CaptureCase c = captureCase(0.5 * M_PI / 180.0, rng);
+  const ClosedChainModel model(robot, referenceCube(), c.welds);
+  CaptureDetumbleSettings settings;
+  settings.duration = 1.0;
+  settings.closing_interval = 0.1;
+  const CaptureDetumbleResult result = captureAndDetumble(model, c.q, c.u, settings);
+  ASSERT_NE(result.status, CaptureDetumbleResult::Status::GraspTooFar) << result.message;
+  ASSERT_EQ(result.capture.closings.size(), 3u);
+  double total_lost = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const GraspClosing& closing = result.capture.closings[i];
+    EXPECT_NEAR(closing.time, 0.1 * i, 1e-12);
+    ASSERT_EQ(closing.arms.size(), 1u);
+    EXPECT_EQ(closing.arms[0], c.welds[i].arm);
+    EXPECT_EQ(closing.closed, i + 1);
+    // Momentum through the closing (the cube's ~4 kg m/s and ~2 kg m^2/s).
+    EXPECT_LT(closing.linear_momentum_change, 1e-12 * 800.0) << "closing " << i;
+    EXPECT_LT(closing.angular_momentum_change, 1e-12 * 800.0) << "closing " << i;
+    // The impulse's closed-form loss is the measured drop of kinetic energy.
+    EXPECT_GT(closing.energy_lost, 0.0) << "closing " << i;
+    EXPECT_NEAR(closing.kinetic_energy_before - closing.kinetic_energy_after, closing.energy_lost,
+                1e-9 * closing.kinetic_energy_before)
+        << "closing " << i;
+    total_lost += closing.energy_lost;
+    std::printf("closing %d (arm %d) at %.2f s: kinetic energy %.6g -> %.6g J, lost %.4g J\n", i + 1,
+                closing.arms[0] + 1, closing.time, closing.kinetic_energy_before, closing.kinetic_energy_after,
+                closing.energy_lost);
+  }
+  EXPECT_NEAR(result.capture.energy_lost, total_lost, 1e-15 * total_lost + 1e-300);
+  // Between and after the closings: loops closed, linear momentum constant.
+  EXPECT_LT(result.max_position_drift, 1e-9);
+  EXPECT_LT(result.linear_momentum_drift, 1e-9);
+  // The history's open grasps: the handles move off the waiting tools
+  // (they start on them) until they close; none after.
+  ASSERT_GT(result.history.size(), 3u);
+  ASSERT_NEAR(result.history[1].time, 0.05, 1e-12);
+  EXPECT_GT(result.history[1].grasp_gap, 0.0);
+  EXPECT_EQ(result.history[1].grasp_force.size(), 1u);
+  EXPECT_EQ(result.history.back().grasp_gap, 0.0);
+  EXPECT_EQ(result.history.back().grasp_force.size(), 3u);
+}
+
+TEST(CaptureDetumble, LaterGraspFarFromItsHandleStopsTheRunWhenItShouldClose) {
+  const Model& robot = testing::referenceRobot();
+  std::mt19937 rng(1543);
+  CaptureCase c = captureCase(0.5 * M_PI / 180.0, rng);
+  c.welds[2].X_TG.translation() += Vec3(0.05, 0.0, 0.0);  // arm 3's handle 5 cm off
+  const ClosedChainModel model(robot, referenceCube(), c.welds);
+  CaptureDetumbleSettings settings;
+  settings.duration = 1.0;
+  settings.closing_interval = 0.1;
+  const CaptureDetumbleResult result = captureAndDetumble(model, c.q, c.u, settings);
+  EXPECT_EQ(result.status, CaptureDetumbleResult::Status::GraspTooFar);
+  EXPECT_NE(result.message.find("arm3"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("t = 0.200 s"), std::string::npos) << result.message;
+  EXPECT_EQ(result.capture.closings.size(), 2u);
+  ASSERT_FALSE(result.history.empty());
+  EXPECT_LT(result.history.back().time, 0.2 + 1e-12);
+}
+
 }  // namespace
 }  // namespace srw
