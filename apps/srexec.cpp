@@ -66,7 +66,8 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
   checkOutputDirectory(output_dir, force);
   if (scenarioFormat(scenario_file) == "srw-capture-scenario/1") {
     const CaptureScenario peek = loadCaptureScenarioFile(scenario_file).scenario;
-    Progress progress(!quiet, peek.drift_duration + peek.settings.duration);
+    const double before = peek.approach ? peek.approach->scenario.simulation.duration : peek.drift_duration;
+    Progress progress(!quiet, before + peek.settings.duration);
     const int code = apps::executeCaptureScenario(scenario_file, output_dir, quiet,
                                                   [&progress](double t) { progress.update(t); });
     progress.finish();

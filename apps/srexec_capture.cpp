@@ -4,8 +4,10 @@
 // control, the files are written here.
 #include "apps/srexec_capture.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "apps/support/app_main.hpp"
@@ -46,77 +48,97 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
   start.v_ICm = target.v_ICm;
   start.w_IT_T = start.R_IT.transpose() * target.w_IT_I;
 
-  // Drift: the target's free motion (exact), the robot waiting at rest.
-  const RobotState& robot_start = scenario.initial_state;
-  Data data(model);
-  const Momentum robot_momentum = momentum(model, data, robot_start.q, robot_start.u);
-  forwardKinematics(model, data, robot_start.q);
-  const Vec3 base_rpy = rollPitchYawFromRotation(data.R_IL[0]);
-  std::vector<DetumbleSample> drift;
-  const double interval = scenario.settings.output_interval;
-  for (int k = 0; k * interval < scenario.drift_duration - 1e-12; ++k) {
-    const FreeBodyState state = torqueFreeMotion(body, start, k * interval).state;
-    DetumbleSample sample;
-    sample.time = k * interval;
-    sample.target_rate = sample.relative_rate = state.w_IT_T.norm();
-    sample.relative_speed = state.v_ICm.norm();
-    sample.target_rpy = rollPitchYawFromRotation(state.R_IT);
-    sample.base_rpy = base_rpy;
-    const double mass = model.total_mass + body.mass;
-    const Vec3 com = (model.total_mass * robot_momentum.com + body.mass * state.p_ICm) / mass;
-    sample.linear_momentum = robot_momentum.linear + body.mass * state.v_ICm;
-    sample.angular_momentum = robot_momentum.angular_about_com + angularMomentum(body, state) +
-                              (state.p_ICm - com).cross(body.mass * state.v_ICm);
-    sample.kinetic_energy = kineticEnergy(body, state);
-    drift.push_back(sample);
-  }
-  const FreeBodyState at_capture = torqueFreeMotion(body, start, scenario.drift_duration).state;
-
-  // The arms wait at the grasp frames the handles reach at the capture
-  // (inverse kinematics, base held), instead of a simulated approach.
   std::vector<GraspWeld> welds;
-  VecX q_robot = robot_start.q;
-  JointBounds bounds;
-  bounds.lower = VecX::Constant(model.nj, -2.0 * M_PI);
-  bounds.upper = VecX::Constant(model.nj, 2.0 * M_PI);
   for (const Handle& handle : target.handles) {
     Eigen::Isometry3d X_TG = Eigen::Isometry3d::Identity();
     X_TG.linear() = handle.R_TG;
     X_TG.translation() = handle.p_TG;
-    const Eigen::Isometry3d X_IG = at_capture.framePose(body) * X_TG;
-    IkResult ik = solveArmIk(model, data, handle.arm, X_IG, q_robot, bounds);
-    if (!ik.converged) {  // from the straight arm instead
-      VecX straight = q_robot;
-      const Arm& arm = model.arms[handle.arm];
-      straight.segment(7 + arm.first_joint, arm.bodies.size()).setZero();
-      ik = solveArmIk(model, data, handle.arm, X_IG, straight, bounds);
-    }
-    if (!ik.converged) {
-      std::fprintf(stderr, "srexec: %s: arm %s cannot reach its handle at the capture (%.3g m, %.3g rad off)\n",
-                   scenario.name.c_str(), handle.arm_name.c_str(), ik.position_error, ik.angle_error);
-      return kExitOutcome;
-    }
-    q_robot.segment(7, model.nj) = ik.joints;
     welds.push_back({handle.arm, X_TG});
   }
   const ClosedChainModel closed(model, body, welds);
   VecX q = VecX::Zero(closed.nq), u = VecX::Zero(closed.nv);
-  q.head(model.nq) = q_robot;
-  u.head(model.nv) = robot_start.u;
-  setTargetState(closed, at_capture, q, u);
+  std::vector<DetumbleSample> before;
+  std::optional<ApproachResult> approach;
+  double capture_time = scenario.drift_duration;
+  FreeBodyState at_capture;
+  Data data(model);
+
+  if (scenario.approach) {
+    // Approach: the tracking law flies the arms along the trajectory on the
+    // full plant while the target moves; the grasps close at the schedule
+    // or when the tools are on their handles.
+    approach = runApproach(closed, start, scenario, progress);
+    before = approach->history;
+    capture_time = approach->capture_time;
+    q = approach->q;
+    u = approach->u;
+    at_capture = targetState(closed, q, u);
+  } else {
+    // Drift: the target's free motion (exact), the robot waiting at rest.
+    const RobotState& robot_start = scenario.initial_state;
+    const Momentum robot_momentum = momentum(model, data, robot_start.q, robot_start.u);
+    forwardKinematics(model, data, robot_start.q);
+    const Vec3 base_rpy = rollPitchYawFromRotation(data.R_IL[0]);
+    const double interval = scenario.settings.output_interval;
+    for (int k = 0; k * interval < scenario.drift_duration - 1e-12; ++k) {
+      const FreeBodyState state = torqueFreeMotion(body, start, k * interval).state;
+      DetumbleSample sample;
+      sample.time = k * interval;
+      sample.target_rate = sample.relative_rate = state.w_IT_T.norm();
+      sample.relative_speed = state.v_ICm.norm();
+      sample.target_rpy = rollPitchYawFromRotation(state.R_IT);
+      sample.base_rpy = base_rpy;
+      const double mass = model.total_mass + body.mass;
+      const Vec3 com = (model.total_mass * robot_momentum.com + body.mass * state.p_ICm) / mass;
+      sample.linear_momentum = robot_momentum.linear + body.mass * state.v_ICm;
+      sample.angular_momentum = robot_momentum.angular_about_com + angularMomentum(body, state) +
+                                (state.p_ICm - com).cross(body.mass * state.v_ICm);
+      sample.kinetic_energy = kineticEnergy(body, state);
+      before.push_back(sample);
+    }
+    at_capture = torqueFreeMotion(body, start, scenario.drift_duration).state;
+
+    // The arms wait at the grasp frames the handles reach at the capture
+    // (inverse kinematics, base held), instead of a simulated approach.
+    VecX q_robot = robot_start.q;
+    JointBounds bounds;
+    bounds.lower = VecX::Constant(model.nj, -2.0 * M_PI);
+    bounds.upper = VecX::Constant(model.nj, 2.0 * M_PI);
+    for (const Handle& handle : target.handles) {
+      const Eigen::Isometry3d X_IG = at_capture.framePose(body) * welds[&handle - target.handles.data()].X_TG;
+      IkResult ik = solveArmIk(model, data, handle.arm, X_IG, q_robot, bounds);
+      if (!ik.converged) {  // from the straight arm instead
+        VecX straight = q_robot;
+        const Arm& arm = model.arms[handle.arm];
+        straight.segment(7 + arm.first_joint, arm.bodies.size()).setZero();
+        ik = solveArmIk(model, data, handle.arm, X_IG, straight, bounds);
+      }
+      if (!ik.converged) {
+        std::fprintf(stderr, "srexec: %s: arm %s cannot reach its handle at the capture (%.3g m, %.3g rad off)\n",
+                     scenario.name.c_str(), handle.arm_name.c_str(), ik.position_error, ik.angle_error);
+        return kExitOutcome;
+      }
+      q_robot.segment(7, model.nj) = ik.joints;
+    }
+    q.head(model.nq) = q_robot;
+    u.head(model.nv) = robot_start.u;
+    setTargetState(closed, at_capture, q, u);
+  }
 
   const CaptureDetumbleResult result = captureAndDetumble(
       closed, q, u, scenario.settings, [&](double t) {
-        if (progress) progress(scenario.drift_duration + t);
+        if (progress) progress(capture_time + t);
       });
 
   const int n = static_cast<int>(welds.size());
   StagedDirectory out(output_dir);
-  writeFileAtomically(out.file("history.csv"), captureHistoryCsv(drift, result, scenario.drift_duration, n));
-  writeFileAtomically(out.file("summary.json"), captureSummaryJson(scenario, result, n));
+  writeFileAtomically(out.file("history.csv"),
+                      captureHistoryCsv(before, result, capture_time, n, approach ? 1 : 0));
+  writeFileAtomically(out.file("summary.json"),
+                      captureSummaryJson(scenario, result, n, approach ? &*approach : nullptr));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
   std::string error = "nothing to plot (fewer than two recorded instants)";
-  const bool plotted = drift.size() + result.history.size() >= 2 &&
+  const bool plotted = before.size() + result.history.size() >= 2 &&
                        runGnuplot(capturePlotScript(out.path(), "history.csv", n), error);
   out.commit();
 
@@ -125,9 +147,17 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
     if (result.detumble_time >= 0.0) std::printf(" %.2f s after the capture", result.detumble_time);
     std::printf(" (%.1f s simulated, real-time factor %.1f)\n", scenario.settings.duration, result.real_time_factor);
     if (!result.message.empty()) std::printf("srexec: %s\n", result.message.c_str());
+    if (approach)
+      std::printf("srexec: approach along %s: tracking %s, error %.2e rad at the closing; grasps closed at t = %.2f s "
+                  "(%s), largest tool-handle gap %.2e m\n",
+                  scenario.approach->scenario_file.c_str(), statusName(approach->run.status),
+                  approach->run.max_final_error, capture_time, approach->trigger.c_str(),
+                  result.capture.position_gap.empty()
+                      ? 0.0
+                      : *std::max_element(result.capture.position_gap.begin(), result.capture.position_gap.end()));
     std::printf("srexec: capture at t = %.2f s: target rate %.3f deg/s, closing speed up to %.3f m/s, energy lost "
                 "%.4g J, momentum change %.1e kg m/s, %.1e kg m^2/s\n",
-                scenario.drift_duration, at_capture.w_IT_T.norm() * 180.0 / M_PI,
+                capture_time, at_capture.w_IT_T.norm() * 180.0 / M_PI,
                 result.capture.closing_speed.empty()
                     ? 0.0
                     : *std::max_element(result.capture.closing_speed.begin(), result.capture.closing_speed.end()),

@@ -8,6 +8,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "control/scenario.hpp"
+#include "control/cooperative_detumble.hpp"
+#include "core/input_error.hpp"
+#include "core/kinematics.hpp"
+#include "core/rotation.hpp"
 #include "core/robot_file.hpp"
 #include "core/yaml_field.hpp"
 
@@ -27,6 +32,12 @@ std::string existingFile(const std::string& scenario_file, const YamlField& fiel
 }
 
 constexpr double kDegree = M_PI / 180.0;
+
+std::string formatNumbers(const char* pattern, double a, double b) {
+  char text[256];
+  std::snprintf(text, sizeof text, pattern, a, b);
+  return text;
+}
 
 }  // namespace
 
@@ -48,21 +59,65 @@ LoadedCaptureScenario loadCaptureScenarioFile(const std::string& file_name) {
   scenario.robot_file = existingFile(file_name, root["robot"]);
   scenario.target_file = existingFile(file_name, root["target"]);
   Model model = loadRobotFile(scenario.robot_file);
-  scenario.initial_state = readRobotState(model, root["initial_state"]);
-  if (scenario.initial_state.u.norm() != 0.0)
-    root["initial_state"].fail("the robot must start at rest (it waits at the grasp for the capture)");
 
   const YamlField phases = root["phases"];
-  phases.allowOnly({"drift", "capture", "detumble"});
+  phases.allowOnly({"drift", "approach", "capture", "detumble"});
   if (!phases.has("capture") || !phases.has("detumble"))
-    phases.fail("needs the phases capture and detumble (drift is optional), in that order of events");
+    phases.fail("needs the phases capture and detumble (drift or approach before them is optional), in that "
+                "order of events");
+  if (auto approach = phases.optional("approach")) {
+    if (phases.has("drift"))
+      (*approach).fail("drift and approach exclude each other (the target drifts during the approach)");
+    if (root.has("initial_state"))
+      root["initial_state"].fail("with an approach phase the approach scenario gives the initial state");
+    approach->allowOnly({"scenario"});
+    const YamlField field = (*approach)["scenario"];
+    CaptureApproach phase;
+    phase.scenario_file = existingFile(file_name, field);
+    LoadedScenario run = loadScenarioFile(phase.scenario_file);
+    std::error_code ignored;
+    if (!std::filesystem::equivalent(run.scenario.robot_file, scenario.robot_file, ignored))
+      field.fail("its robot file '" + run.scenario.robot_file + "' is not this scenario's '" + scenario.robot_file +
+                 "'");
+    if (!run.scenario.reference.isTrajectory())
+      field.fail("its reference is a set-point; an approach tracks a trajectory (srplan's execute.yaml)");
+    if (run.scenario.simulation.plant != PlantKind::FullNonlinear)
+      field.fail("its plant is the control model; the approach runs on the full plant");
+    phase.scenario = std::move(run.scenario);
+    phase.trajectory_end = phase.scenario.reference.trajectoryData()->endTime();
+    scenario.initial_state = phase.scenario.initial_state;
+    scenario.approach = std::move(phase);
+  } else {
+    scenario.initial_state = readRobotState(model, root["initial_state"]);
+  }
+  if (scenario.initial_state.u.norm() != 0.0)
+    (scenario.approach ? phases["approach"]["scenario"] : root["initial_state"])
+        .fail("the robot must start at rest");
   if (auto drift = phases.optional("drift")) {
     drift->allowOnly({"duration"});
     scenario.drift_duration = (*drift)["duration"].nonNegativeNumber();
   }
   CaptureDetumbleSettings& s = scenario.settings;
   const YamlField capture = phases["capture"];
-  capture.allowOnly({"position_tolerance", "rotation_tolerance_deg", "velocity_tolerance"});
+  capture.allowOnly({"time", "closing_interval", "position_tolerance", "rotation_tolerance_deg", "velocity_tolerance"});
+  if (auto f = capture.optional("closing_interval")) s.closing_interval = f->nonNegativeNumber();
+  if (auto f = capture.optional("time")) {
+    if (!scenario.approach)
+      f->fail("a scheduled closing needs an approach phase (without one the grasps close at the end of the drift)");
+    scenario.capture_time = f->nonNegativeNumber();
+    Scenario& run = scenario.approach->scenario;
+    if (scenario.capture_time < scenario.approach->trajectory_end - 1e-9)
+      f->fail(formatNumbers("%.6g s is before the approach ends (its trajectory ends at %.6g s)", scenario.capture_time,
+                     scenario.approach->trajectory_end));
+    // The approach runs until the closing; the tracking law holds the
+    // trajectory's last knot after its end.
+    run.simulation.duration = scenario.capture_time;
+    try {
+      validateScenario(model, run);
+    } catch (const InputError& error) {
+      f->fail("the approach cannot run until then: " + error.problem());
+    }
+  }
   if (auto f = capture.optional("position_tolerance")) s.capture_position_tolerance = f->positiveNumber();
   if (auto f = capture.optional("rotation_tolerance_deg")) s.capture_rotation_tolerance = f->positiveNumber() * kDegree;
   if (auto f = capture.optional("velocity_tolerance")) s.capture_velocity_tolerance = f->positiveNumber();
@@ -94,6 +149,15 @@ LoadedCaptureScenario loadCaptureScenarioFile(const std::string& file_name) {
     }
     if (auto f = limits->optional("joints")) s.limits.joint_torque = f->positiveNumber();
   }
+  if (s.closing_interval > 0.0) {
+    const double period_count = s.closing_interval / s.period;
+    if (std::abs(period_count - std::round(period_count)) > 1e-9 * std::max(1.0, period_count))
+      capture["closing_interval"].fail("must be a whole number of control periods (detumble.period)");
+    // The grasps close in the target file's handle order (at most one per
+    // arm); the last one must close inside the detumble.
+    if ((static_cast<double>(model.arms.size()) - 1.0) * s.closing_interval >= s.duration)
+      capture["closing_interval"].fail("the grasps would not all have closed before the detumble ends");
+  }
   if (auto tolerances = detumble.optional("tolerances")) {
     tolerances->allowOnly({"rate", "attitude"});
     if (auto f = tolerances->optional("rate")) s.rate_tolerance = f->positiveNumber();
@@ -102,8 +166,8 @@ LoadedCaptureScenario loadCaptureScenarioFile(const std::string& file_name) {
   return {std::move(model), std::move(scenario)};
 }
 
-std::string captureHistoryCsv(const std::vector<DetumbleSample>& drift, const CaptureDetumbleResult& result,
-                              double drift_duration, int welds) {
+std::string captureHistoryCsv(const std::vector<DetumbleSample>& before, const CaptureDetumbleResult& result,
+                              double capture_time, int welds, int before_phase) {
   std::ostringstream out;
   out << "time,phase,target_rate,relative_rate,relative_speed,target_roll,target_pitch,target_yaw,base_roll,"
          "base_pitch,base_yaw,base_torque_x,base_torque_y,base_torque_z,peak_joint_torque";
@@ -111,7 +175,7 @@ std::string captureHistoryCsv(const std::vector<DetumbleSample>& drift, const Ca
   for (int i = 0; i < welds; ++i) out << ",internal_force_" << i + 1;
   out << ",position_drift,rotation_drift,linear_momentum_x,linear_momentum_y,linear_momentum_z,angular_momentum_x,"
          "angular_momentum_y,angular_momentum_z,angular_balance_x,angular_balance_y,angular_balance_z,"
-         "kinetic_energy\n";
+         "kinetic_energy,grasp_gap\n";
   char number[40];
   const auto put = [&](double value) {
     std::snprintf(number, sizeof number, ",%.12g", value);
@@ -133,21 +197,41 @@ std::string captureHistoryCsv(const std::vector<DetumbleSample>& drift, const Ca
     for (int k = 0; k < 3; ++k) put(s.angular_momentum[k]);
     for (int k = 0; k < 3; ++k) put(s.angular_balance[k]);
     put(s.kinetic_energy);
+    put(s.grasp_gap);
     out << "\n";
   };
-  for (const DetumbleSample& s : drift) row(s, 0.0, 0);
-  for (const DetumbleSample& s : result.history) row(s, drift_duration, 2);
+  for (const DetumbleSample& s : before) row(s, 0.0, before_phase);
+  for (const DetumbleSample& s : result.history) row(s, capture_time, 2);
   return out.str();
 }
 
-std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds) {
+std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds,
+                               const ApproachResult* approach) {
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["status"] = statusName(result.status);
   j["message"] = result.message;
   j["drift_duration_s"] = scenario.drift_duration;
+  if (approach) {
+    nlohmann::json a;
+    a["scenario"] = scenario.approach->scenario_file;
+    a["trajectory_end_s"] = scenario.approach->trajectory_end;
+    a["closing"] = approach->trigger;
+    a["within_tolerances"] = approach->within_tolerances;
+    a["tracking_status"] = statusName(approach->run.status);
+    a["final_tracking_error_rad"] = approach->run.max_final_error;
+    a["peak_base_torque_N_m"] = 0.0;
+    a["peak_joint_torque_N_m"] = 0.0;
+    for (std::size_t i = 0; i < approach->run.actuators.size(); ++i) {
+      const char* key = i < 3 ? "peak_base_torque_N_m" : "peak_joint_torque_N_m";
+      a[key] = std::max(a[key].get<double>(), approach->run.actuators[i].peak_applied);
+    }
+    a["limits_respected"] = approach->run.limits_respected;
+    a["wall_time_s"] = approach->run.wall_time;
+    j["approach"] = a;
+  }
   nlohmann::json capture;
-  capture["time_s"] = scenario.drift_duration;
+  capture["time_s"] = approach ? approach->capture_time : scenario.drift_duration;
   capture["energy_lost_J"] = result.capture.energy_lost;
   capture["linear_momentum_change_kg_m_s"] = result.capture.linear_momentum_change;
   capture["angular_momentum_change_kg_m2_s"] = result.capture.angular_momentum_change;
@@ -156,6 +240,18 @@ std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDet
   capture["position_gap_m"] = result.capture.position_gap;
   capture["rotation_gap_rad"] = result.capture.rotation_gap;
   capture["closing_speed_m_s"] = result.capture.closing_speed;
+  capture["closing_interval_s"] = scenario.settings.closing_interval;
+  nlohmann::json closings = nlohmann::json::array();
+  for (const GraspClosing& c : result.capture.closings)
+    closings.push_back({{"time_after_capture_s", c.time},
+                        {"arms", c.arms},
+                        {"grasps_closed", c.closed},
+                        {"energy_lost_J", c.energy_lost},
+                        {"kinetic_energy_before_J", c.kinetic_energy_before},
+                        {"kinetic_energy_after_J", c.kinetic_energy_after},
+                        {"linear_momentum_change_kg_m_s", c.linear_momentum_change},
+                        {"angular_momentum_change_kg_m2_s", c.angular_momentum_change}});
+  capture["closings"] = closings;
   j["capture"] = capture;
   nlohmann::json detumble;
   detumble["detumbled"] = result.status == CaptureDetumbleResult::Status::Detumbled;
@@ -219,6 +315,87 @@ std::string capturePlotScript(const std::string& directory, const std::string& h
   plot("momentum_balance.png", "Angular momentum balance L(t) - L(0) - integral of base torque", "[kg m^2/s]",
        column(drift + 8, "x") + ", " + column(drift + 9, "y") + ", " + column(drift + 10, "z"), false);
   return s.str();
+}
+
+}  // namespace srw
+
+namespace srw {
+
+ApproachResult runApproach(const ClosedChainModel& model, const FreeBodyState& target_start,
+                           const CaptureScenario& scenario, const std::function<void(double)>& progress) {
+  if (!scenario.approach) throw std::invalid_argument("runApproach: the scenario has no approach phase");
+  const CaptureApproach& approach = *scenario.approach;
+  const CaptureDetumbleSettings& settings = scenario.settings;
+  const Model& robot = model.robot;
+  ApproachResult result;
+  ClosedChainData data(model);
+  VecX q = VecX::Zero(model.nq), u = VecX::Zero(model.nv);
+  // The target's free motion, advanced from one control instant to the next
+  // (a triaxial body's splitting scheme then costs one short step each).
+  FreeBodyState target = target_start;
+  double target_time = 0.0;
+  Vec3 L_start = Vec3::Zero();
+  const double interval = settings.output_interval;
+  const bool scheduled = scenario.capture_time >= 0.0;
+  bool within = false;
+
+  RunOptions options;
+  options.progress = progress;
+  options.monitor = [&](double t, const ConstVectorRef& q_robot, const ConstVectorRef& u_robot, const VecX& applied,
+                        const Vec3& angular_impulse) {
+    if (t > target_time) {
+      target = torqueFreeMotion(model.target, target, t - target_time).state;
+      target_time = t;
+    }
+    q.head(robot.nq) = q_robot;
+    u.head(robot.nv) = u_robot;
+    setTargetState(model, target, q, u);
+    weldKinematics(model, data, q, u);
+    const VecX closing = data.J * u;
+    within = true;
+    double gap = 0.0;
+    for (int r = 0; r < model.nc; r += 6) {
+      gap = std::max(gap, data.error.segment<3>(r).norm());
+      within = within && data.error.segment<3>(r).norm() <= settings.capture_position_tolerance &&
+               data.error.segment<3>(r + 3).norm() <= settings.capture_rotation_tolerance &&
+               closing.segment<3>(r).norm() <= settings.capture_velocity_tolerance &&
+               closing.segment<3>(r + 3).norm() <= settings.capture_velocity_tolerance;
+    }
+    const bool close_now = !scheduled && within && t >= approach.trajectory_end - 1e-9;
+    const long k = std::lround(t / interval);
+    if (close_now || std::abs(t - k * interval) < 1e-9 * std::max(1.0, t)) {
+      DetumbleSample sample;
+      sample.time = t;
+      sample.target_rate = target.w_IT_T.norm();
+      const Vec6 relative = targetRelativeTwist(model, data, q, u);
+      sample.relative_rate = relative.tail<3>().norm();
+      sample.relative_speed = relative.head<3>().norm();
+      sample.target_rpy = rollPitchYawFromRotation(target.R_IT);
+      sample.base_rpy = rollPitchYawFromRotation(data.robot.R_IL[0]);
+      sample.base_torque = applied.head<3>();
+      sample.peak_joint_torque = robot.nj ? applied.tail(robot.nj).cwiseAbs().maxCoeff() : 0.0;
+      const Momentum now = closedChainMomentum(model, data, q, u);
+      if (result.history.empty()) L_start = now.angular_about_com;
+      sample.linear_momentum = now.linear;
+      sample.angular_momentum = now.angular_about_com;
+      sample.angular_balance = now.angular_about_com - L_start - angular_impulse;
+      sample.kinetic_energy = closedChainKineticEnergy(model, data, q, u);
+      sample.grasp_gap = gap;
+      result.history.push_back(std::move(sample));
+    }
+    return close_now;
+  };
+  Scenario run = approach.scenario;
+  result.run = simulate(robot, run, options);
+  if (result.run.final_q.size() != robot.nq || !result.run.final_q.allFinite() || !result.run.final_u.allFinite())
+    throw std::runtime_error("runApproach: the approach run ended without a finite state (" + result.run.message +
+                             ")");
+  result.capture_time = result.run.end_time;
+  result.within_tolerances = within;
+  result.trigger = scheduled ? "scheduled" : result.run.stopped_by_monitor ? "tolerances" : "deadline";
+  result.q = q;
+  result.u = u;
+  return result;
 }
 
 }  // namespace srw

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -130,6 +131,173 @@ TEST(SrexecCaptureCli, WritesPhasesHistorySummaryAndPlots) {
     for (const char* plot : {"target_rate.png", "base_attitude.png", "internal_force.png", "momentum_balance.png"})
       EXPECT_GT(std::filesystem::file_size(out + "/" + plot), 1000u) << plot;
   }
+}
+
+
+// ---------------------------------------------------------------------------
+// The approach phase: srplan's trajectory tracked on the full plant, then the
+// grasps close on the tolerances (data/scenarios/capture_approach.yaml).
+
+const std::string kApproach = SRW_DATA_DIR "/scenarios/capture_approach.yaml";
+
+// The shipped approach scenario with its detumble cut short, written beside
+// the shipped files' absolute paths.
+std::string shortApproach(const testing::TemporaryDirectory& dir, const std::string& name,
+                          const std::string& extra_capture_keys, const std::string& target = "capture_reference.yaml") {
+  const std::string data = SRW_DATA_DIR;
+  std::ofstream(dir.file(name)) << "format: srw-capture-scenario/1\nname: short_approach\n"
+                                << "robot: " << data << "/robots/he2013.yaml\n"
+                                << "target: " << data << "/targets/" << target << "\n"
+                                << "phases:\n  approach: {scenario: " << data
+                                << "/scenarios/capture_approach/execute.yaml}\n"
+                                << "  capture: {position_tolerance: 0.01, rotation_tolerance_deg: 1.0, "
+                                   "velocity_tolerance: 0.05"
+                                << extra_capture_keys << "}\n"
+                                << "  detumble: {duration: 1, output_interval: 0.1, tolerances: {rate: 0.05, "
+                                   "attitude: 0.05}}\n";
+  return dir.file(name);
+}
+
+TEST(CaptureScenarioFile, ApproachReadsTheTrackingScenario) {
+  const LoadedCaptureScenario loaded = loadCaptureScenarioFile(kApproach);
+  ASSERT_TRUE(loaded.scenario.approach.has_value());
+  const CaptureApproach& approach = *loaded.scenario.approach;
+  EXPECT_TRUE(approach.scenario.reference.isTrajectory());
+  EXPECT_GT(approach.trajectory_end, 1.0);
+  EXPECT_GE(approach.scenario.simulation.duration, approach.trajectory_end);
+  EXPECT_LT(loaded.scenario.capture_time, 0.0);  // closes on the tolerances
+  // The initial state is the approach's.
+  EXPECT_EQ(loaded.scenario.initial_state.q, approach.scenario.initial_state.q);
+}
+
+TEST(CaptureScenarioFile, InconsistentPhasesAreErrorsNamingTheField) {
+  const testing::TemporaryDirectory dir("capture_approach_bad");
+  const double end = loadCaptureScenarioFile(kApproach).scenario.approach->trajectory_end;
+  const struct {
+    std::string file, field;
+  } cases[] = {
+      // The grasps cannot close before the arms have arrived.
+      {shortApproach(dir, "early.yaml", ", time: " + std::to_string(0.5 * end)), "phases.capture.time"},
+      // A schedule off the control period's grid.
+      {shortApproach(dir, "off_grid.yaml", ", time: " + std::to_string(std::ceil(end) + 0.0013)),
+       "phases.capture.time"},
+  };
+  for (const auto& c : cases) {
+    try {
+      loadCaptureScenarioFile(c.file);
+      ADD_FAILURE() << c.file << " was accepted";
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.file(), c.file);
+      EXPECT_EQ(error.field(), c.field) << error.what();
+    }
+  }
+  // A drift and an approach, an initial state beside the approach's, a
+  // set-point instead of a trajectory.
+  const std::string data = SRW_DATA_DIR;
+  const std::string head = "format: srw-capture-scenario/1\nrobot: " + data + "/robots/he2013.yaml\ntarget: " + data +
+                           "/targets/capture_reference.yaml\n";
+  const std::string tail = "  capture: {}\n  detumble: {duration: 1}\n";
+  const struct {
+    std::string text, field;
+  } texts[] = {
+      {head + "phases:\n  drift: {duration: 1}\n  approach: {scenario: " + data +
+           "/scenarios/capture_approach/execute.yaml}\n" + tail,
+       "phases.approach"},
+      {head + "initial_state: {joints: {unit: deg, all_arms_positions: [0, 0, 0, 0, 0, 0, 0]}}\n" +
+           "phases:\n  approach: {scenario: " + data + "/scenarios/capture_approach/execute.yaml}\n" + tail,
+       "initial_state"},
+      {head + "phases:\n  approach: {scenario: " + data + "/scenarios/paper.yaml}\n" + tail,
+       "phases.approach.scenario"},
+      {head + "initial_state: {joints: {unit: deg, all_arms_positions: [0, 0, 0, 0, 0, 0, 0]}}\n" +
+           "phases:\n  capture: {time: 3}\n  detumble: {duration: 1}\n",
+       "phases.capture.time"},
+  };
+  int k = 0;
+  for (const auto& t : texts) {
+    const std::string file = dir.file("text" + std::to_string(k++) + ".yaml");
+    std::ofstream(file) << t.text;
+    try {
+      loadCaptureScenarioFile(file);
+      ADD_FAILURE() << t.text << " was accepted";
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.file(), file);
+      EXPECT_EQ(error.field(), t.field) << error.what();
+    }
+  }
+}
+
+nlohmann::json readSummary(const std::string& directory) {
+  std::ifstream in(directory + "/summary.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(SrexecCaptureCli, ApproachReachesTheHandlesOnTheFullPlantAndTheGraspsClose) {
+  const testing::TemporaryDirectory dir("srexec_capture_approach");
+  const std::string out = dir.file("run");
+  const testing::CommandResult run = srexec({shortApproach(dir, "short.yaml", ""), "--output", out, "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const nlohmann::json summary = readSummary(out);
+  const nlohmann::json& approach = summary["approach"];
+  EXPECT_EQ(approach["closing"], "tolerances");
+  EXPECT_TRUE(approach["within_tolerances"].get<bool>());
+  EXPECT_TRUE(approach["limits_respected"].get<bool>());
+  // Closed on arrival: at or after the trajectory's end, within the
+  // tolerances in position and closing speed for every arm.
+  const double closing = summary["capture"]["time_s"].get<double>();
+  EXPECT_GE(closing, approach["trajectory_end_s"].get<double>() - 1e-9);
+  ASSERT_EQ(summary["capture"]["position_gap_m"].size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(summary["capture"]["position_gap_m"][i].get<double>(), 0.01);
+    EXPECT_LT(summary["capture"]["closing_speed_m_s"][i].get<double>(), 0.05);
+  }
+  EXPECT_NE(summary["status"], "grasp_too_far");
+  EXPECT_LT(summary["capture"]["linear_momentum_change_kg_m_s"].get<double>(), 1e-10);
+  EXPECT_LT(summary["detumble"]["max_position_drift_m"].get<double>(), 1e-9);
+  // Approach rows (phase 1) with the tool-handle gap shrinking to the
+  // tolerance, then the detumble rows (phase 2), from the closing on.
+  std::ifstream csv(out + "/history.csv");
+  std::string line;
+  std::getline(csv, line);
+  const auto gap_column = std::count(line.begin(), line.end(), ',');  // the last column
+  ASSERT_EQ(line.substr(line.rfind(',') + 1), "grasp_gap");
+  double first_gap = -1.0, last_gap = -1.0, last_time = -1.0;
+  int approach_rows = 0, detumble_rows = 0;
+  while (std::getline(csv, line)) {
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), gap_column);
+    const double time = std::stod(line.substr(0, line.find(',')));
+    EXPECT_GT(time, last_time - 1e-9);
+    last_time = time;
+    const std::string phase = line.substr(line.find(',') + 1, 1);
+    if (phase == "1") {
+      const double gap = std::stod(line.substr(line.rfind(',') + 1));
+      if (first_gap < 0.0) first_gap = gap;
+      last_gap = gap;
+      ++approach_rows;
+    } else {
+      EXPECT_EQ(phase, "2");
+      ++detumble_rows;
+    }
+  }
+  EXPECT_GT(first_gap, 0.3);  // the arms start far from the handles
+  EXPECT_LT(last_gap, 0.01);
+  EXPECT_GT(approach_rows, 10);
+  EXPECT_EQ(detumble_rows, 11);
+}
+
+TEST(SrexecCaptureCli, ApproachToHandlesThatAreElsewhereEndsGraspTooFar) {
+  // The trajectory was planned for the reference cube; the rotated cube's
+  // handles are elsewhere, so the tools never reach them: the approach runs
+  // to its deadline and the grasp does not close (exit 1, outputs written).
+  const testing::TemporaryDirectory dir("srexec_capture_too_far");
+  const std::string out = dir.file("run");
+  const testing::CommandResult run =
+      srexec({shortApproach(dir, "far.yaml", "", "capture_rotated.yaml"), "--output", out, "--quiet"});
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  const nlohmann::json summary = readSummary(out);
+  EXPECT_EQ(summary["status"], "grasp_too_far");
+  EXPECT_EQ(summary["approach"]["closing"], "deadline");
+  EXPECT_FALSE(summary["approach"]["within_tolerances"].get<bool>());
+  EXPECT_NE(summary["message"].get<std::string>().find("cannot close"), std::string::npos);
 }
 
 }  // namespace
