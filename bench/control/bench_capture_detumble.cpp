@@ -26,9 +26,12 @@ void BM_CaptureDetumble10s(benchmark::State& state) {
   state.counters["real_time_factor"] = factor;
 }
 
-// The sweep of the note: tumble rates 1..10 deg/s (argument), 60 s of
-// detumble each; counters give the outcome (detumbled 1/0), the detumble
-// time, the peak torques and the peak internal force. Run alone with
+// The sweep of the note: tumble rates 1..10 deg/s and on to 90 deg/s
+// (argument), 60 s of detumble each; counters give the outcome (status: 0
+// detumbled, 1 not detumbled in the 60 s, 2 grasp too far or too fast, 3
+// singular grasp), the detumble time, the peak torques, the peak internal
+// force and the final rate. The capture's velocity tolerance is opened to
+// 2 m/s so that the closing is never what limits the sweep. Run alone with
 // --benchmark_filter=Sweep.
 void BM_CaptureDetumbleSweep(benchmark::State& state) {
   std::mt19937 rng(1550);
@@ -36,9 +39,10 @@ void BM_CaptureDetumbleSweep(benchmark::State& state) {
   const srw::testing::CaptureCase c = srw::testing::captureCase(rate, rng);
   const srw::ClosedChainModel model(srw::testing::referenceRobot(), srw::testing::referenceCube(), c.welds);
   srw::CaptureDetumbleSettings settings;
-  settings.capture_velocity_tolerance = 1.0;
+  settings.capture_velocity_tolerance = 2.0;
   srw::CaptureDetumbleResult result;
   for (auto _ : state) result = srw::captureAndDetumble(model, c.q, c.u, settings);
+  state.counters["status"] = static_cast<int>(result.status);
   state.counters["detumbled"] = result.status == srw::CaptureDetumbleResult::Status::Detumbled;
   state.counters["detumble_time_s"] = result.detumble_time;
   state.counters["peak_joint_Nm"] = result.peak_joint_torque;
@@ -51,6 +55,18 @@ void BM_CaptureDetumbleSweep(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_CaptureDetumbleSweep)->DenseRange(1, 10, 1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_CaptureDetumbleSweep)
+    ->DenseRange(1, 10, 1)
+    ->Arg(12)
+    ->Arg(15)
+    ->Arg(20)
+    ->Arg(25)
+    ->Arg(30)
+    ->Arg(40)
+    ->Arg(50)
+    ->Arg(60)
+    ->Arg(75)
+    ->Arg(90)
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_CaptureDetumble10s)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK_MAIN();

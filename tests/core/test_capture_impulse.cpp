@@ -164,5 +164,46 @@ TEST(CaptureImpulse, DependentConstraintRowsAreSingularButStillStopTheBody) {
   EXPECT_LT(std::abs(twice.energy_lost - once.energy_lost), 1e-8 * once.energy_lost);
 }
 
+
+TEST(CaptureImpulse, GraspClosingAGapStaysInternalAndItsPullInKeepsTheMomentum) {
+  // The tools 3 mm off their handles when the grasps close: the impulse
+  // (tool rows at the grasp point) conserves momentum; pulling the tools
+  // onto the handles (projection at fixed u) changes it by O(gap |u|),
+  // which restoreMomentum puts back without reopening the welds' velocities.
+  const Model& robot = testing::referenceRobot();
+  std::mt19937 rng(1535);
+  for (int trial = 0; trial < 3; ++trial) {
+    const FreeBody target = testing::asymmetricTarget();
+    const testing::Grasped g = testing::graspAt(robot, target, {0, 1, 2}, rng);
+    const ClosedChainModel model(robot, target, g.welds);
+    ClosedChainData data(model);
+    VecX q = g.q;
+    q.segment<3>(model.targetConfigIndex()) += Vec3(0.003, -0.001, 0.002);
+    VecX u(model.nv);
+    u.head(robot.nv) = testing::randomSpeeds(robot, rng, 0.05, 0.1);
+    std::uniform_real_distribution<double> unit(-0.05, 0.05);
+    for (int k = 0; k < 6; ++k) u[robot.nv + k] = unit(rng);
+    const Momentum before = closedChainMomentum(model, data, q, u);
+    const double scale_linear = before.linear.norm(), scale_angular = before.angular_about_com.norm();
+    const ImpulseResult impulse = captureImpulse(model, data, q, u);
+    ASSERT_EQ(impulse.status, GraspStatus::Regular);
+    const Momentum after = closedChainMomentum(model, data, q, u);
+    EXPECT_LT((after.linear - before.linear).norm(), 1e-12 * scale_linear) << "trial " << trial;
+    EXPECT_LT((after.angular_about_com - before.angular_about_com).norm(), 1e-12 * scale_angular) << "trial " << trial;
+    projectClosedChainState(model, data, q, u);
+    const Momentum pulled = closedChainMomentum(model, data, q, u);
+    const double moved = (pulled.linear - before.linear).norm() + (pulled.angular_about_com - before.angular_about_com).norm();
+    EXPECT_GT(moved, 1e-8) << "trial " << trial;  // the pull-in alone does change it
+    restoreMomentum(model, data, q, u, before);
+    const Momentum restored = closedChainMomentum(model, data, q, u);
+    EXPECT_LT((restored.linear - before.linear).norm(), 1e-12 * scale_linear) << "trial " << trial;
+    EXPECT_LT((restored.angular_about_com - before.angular_about_com).norm(), 1e-12 * scale_angular)
+        << "trial " << trial;
+    weldKinematics(model, data, q, u);
+    EXPECT_LT(data.error.cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((data.J * u).norm(), 1e-12 * u.norm()) << "trial " << trial;
+  }
+}
+
 }  // namespace
 }  // namespace srw
