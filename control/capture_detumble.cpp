@@ -136,7 +136,7 @@ CaptureDetumbleResult captureAndDetumble(const ClosedChainModel& model, VecX q, 
     // moving q at fixed u by the gap would change the momentum by
     // O(gap |u|), which the smallest rigid motion of the whole system puts
     // back (closed_chain.hpp, restoreMomentum).
-    projectClosedChainState(m, d, qs, us);
+    projectClosedChainState(m, d, qs, us, 1e-13, 30);  // from millimetres: more chord steps than a step's drift needs
     restoreMomentum(m, d, qs, us, before);
     record.energy_lost = impulse.energy_lost;
     record.linear_momentum_change = (after.linear - before.linear).norm();

@@ -190,7 +190,7 @@ TEST(CaptureImpulse, GraspClosingAGapStaysInternalAndItsPullInKeepsTheMomentum) 
     const Momentum after = closedChainMomentum(model, data, q, u);
     EXPECT_LT((after.linear - before.linear).norm(), 1e-12 * scale_linear) << "trial " << trial;
     EXPECT_LT((after.angular_about_com - before.angular_about_com).norm(), 1e-12 * scale_angular) << "trial " << trial;
-    projectClosedChainState(model, data, q, u);
+    projectClosedChainState(model, data, q, u, 1e-13, 30);  // Newton from millimetres: more chord steps
     const Momentum pulled = closedChainMomentum(model, data, q, u);
     const double moved = (pulled.linear - before.linear).norm() + (pulled.angular_about_com - before.angular_about_com).norm();
     EXPECT_GT(moved, 1e-8) << "trial " << trial;  // the pull-in alone does change it
