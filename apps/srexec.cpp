@@ -68,8 +68,8 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
     const CaptureScenario peek = loadCaptureScenarioFile(scenario_file).scenario;
     const double before = peek.approach ? peek.approach->scenario.simulation.duration : peek.drift_duration;
     Progress progress(!quiet, before + peek.settings.duration);
-    const int code = apps::executeCaptureScenario(scenario_file, output_dir, quiet,
-                                                  [&progress](double t) { progress.update(t); });
+    const int code = apps::executeCaptureScenario(
+        scenario_file, output_dir, quiet, [&progress](double t) { progress.update(t); }, view);
     progress.finish();
     return code;
   }
@@ -169,7 +169,8 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-long-run", allow_long_run,
                "run even when the projected cost exceeds 1e6 integration steps (refused by default)");
   app.add_flag("--view", view, "also write DIR/view.html: the run in 3D (srview's page)");
-  app.add_option("--view-target", view_target, "target file drawn in the view (srw-target/1; implies --view)");
+  app.add_option("--view-target", view_target,
+                 "target file drawn in the view (srw-target/1; implies --view; a capture scenario draws its own)");
   if (const auto exit_code = srw::apps::parseCommandLine(app, argc, argv)) return *exit_code;
   return srw::apps::runApp("srexec", [&] {
     return execute(scenario_file, output_dir, quiet, force, allow_long_run, view || !view_target.empty(), view_target);

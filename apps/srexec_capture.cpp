@@ -19,6 +19,7 @@
 #include "core/rotation.hpp"
 #include "planning/capture_target.hpp"
 #include "planning/inverse_kinematics.hpp"
+#include "view/scene_view.hpp"
 
 namespace srw::apps {
 namespace {
@@ -33,7 +34,7 @@ std::string readText(const std::string& path) {
 }  // namespace
 
 int executeCaptureScenario(const std::string& scenario_file, const std::string& output_dir, bool quiet,
-                           const std::function<void(double)>& progress) {
+                           const std::function<void(double)>& progress, bool view) {
   const LoadedCaptureScenario loaded = loadCaptureScenarioFile(scenario_file);
   const Model& model = loaded.model;
   const CaptureScenario& scenario = loaded.scenario;
@@ -84,6 +85,7 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
       const FreeBodyState state = torqueFreeMotion(body, start, k * interval).state;
       DetumbleSample sample;
       sample.time = k * interval;
+      sample.q_robot = robot_start.q;
       sample.target_rate = sample.relative_rate = state.w_IT_T.norm();
       sample.relative_speed = state.v_ICm.norm();
       sample.target_rpy = rollPitchYawFromRotation(state.R_IT);
@@ -137,6 +139,34 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
   writeFileAtomically(out.file("summary.json"),
                       captureSummaryJson(scenario, result, n, approach ? &*approach : nullptr));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
+  if (view) {
+    // The view page's world objects are fixed in I, so the target is drawn
+    // at its pose at the capture, where the grasps close, with its grasp
+    // frames there; before the capture and while the detumble turns the
+    // captured system the drawn box is not where the target is (a moving
+    // world object needs the page to carry its pose per frame).
+    ConfigurationSamples samples;
+    const auto add = [&](const DetumbleSample& s, double offset) {
+      if (s.q_robot.size() != model.nq) return;
+      samples.time.push_back(s.time + offset);
+      samples.q.push_back(s.q_robot);
+    };
+    for (const DetumbleSample& s : before) add(s, 0.0);
+    for (const DetumbleSample& s : result.history) add(s, capture_time);
+    if (!samples.q.empty()) {
+      ViewScene scene;
+      scene.title = "srexec: " + scenario.name + " (target at its capture pose)";
+      Target geometry = target.geometry;
+      const Eigen::Isometry3d X_IT_capture = at_capture.framePose(body);
+      const Eigen::Isometry3d moved = X_IT_capture * target.geometry.X_IT.inverse();
+      geometry.X_IT = X_IT_capture;
+      scene.world.push_back(targetWorldObject(geometry));
+      for (const Handle& handle : target.handles)
+        scene.grasps.push_back({handle.arm, moved * target.graspPose(handle), moved * target.preGraspPose(handle)});
+      scene.samples = std::move(samples);
+      writeFileAtomically(out.file("view.html"), viewPage(model, scene).html);
+    }
+  }
   std::string error = "nothing to plot (fewer than two recorded instants)";
   const bool plotted = before.size() + result.history.size() >= 2 &&
                        runGnuplot(capturePlotScript(out.path(), "history.csv", n), error);

@@ -7,9 +7,11 @@
 namespace srw::apps {
 
 /// Runs a capture scenario and writes history.csv, summary.json,
-/// scenario.yaml and plots into output_dir. Returns the exit code (0:
-/// detumbled, 1: not detumbled or the grasp could not close).
+/// scenario.yaml and plots into output_dir (with `view`, view.html too: the
+/// robot's motion in 3D with the scenario's target drawn at its pose at the
+/// capture). Returns the exit code (0: detumbled, 1: not detumbled or the
+/// grasp could not close).
 int executeCaptureScenario(const std::string& scenario_file, const std::string& output_dir, bool quiet,
-                           const std::function<void(double)>& progress);
+                           const std::function<void(double)>& progress, bool view = false);
 
 }  // namespace srw::apps

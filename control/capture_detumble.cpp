@@ -259,6 +259,7 @@ CaptureDetumbleResult captureAndDetumble(const ClosedChainModel& model, VecX q, 
     if (k % output_every == 0 || k == steps) {
       DetumbleSample sample;
       sample.time = t;
+      sample.q_robot = qs.head(robot.nq);
       sample.target_rate = target_rate;
       const Vec6 relative = targetRelativeTwist(active, scratch, qs, us);
       sample.relative_rate = relative.tail<3>().norm();

@@ -67,6 +67,7 @@ struct DetumbleSample {
   Vec3 angular_balance = Vec3::Zero();   ///< L(t) - L(0) - J(t)
   double kinetic_energy = 0.0;   ///< [J]
   double grasp_gap = 0.0;        ///< before the capture: largest tool-handle distance [m]; 0 after
+  VecX q_robot;                  ///< the robot's configuration (size robot.nq), for the 3D view
 };
 
 /// One closing: the welds closed together at that instant.

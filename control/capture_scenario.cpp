@@ -366,6 +366,7 @@ ApproachResult runApproach(const ClosedChainModel& model, const FreeBodyState& t
     if (close_now || std::abs(t - k * interval) < 1e-9 * std::max(1.0, t)) {
       DetumbleSample sample;
       sample.time = t;
+      sample.q_robot = q_robot;
       sample.target_rate = target.w_IT_T.norm();
       const Vec6 relative = targetRelativeTwist(model, data, q, u);
       sample.relative_rate = relative.tail<3>().norm();

@@ -300,5 +300,26 @@ TEST(SrexecCaptureCli, ApproachToHandlesThatAreElsewhereEndsGraspTooFar) {
   EXPECT_NE(summary["message"].get<std::string>().find("cannot close"), std::string::npos);
 }
 
+
+TEST(SrexecCaptureCli, ViewIsWrittenWithTheTargetAndItsGrasps) {
+  const testing::TemporaryDirectory dir("srexec_capture_view");
+  const std::string out = dir.file("run");
+  const testing::CommandResult run = srexec({kShort, "--output", out, "--quiet", "--view"});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  ASSERT_TRUE(std::filesystem::exists(out + "/view.html"));
+  const std::string page = readAll(out + "/view.html");
+  EXPECT_NE(page.find("\"target_tumbling\""), std::string::npos);  // the target's box, by name
+  for (const char* frame : {"arm1 grasp", "arm2 grasp", "arm3 grasp"})
+    EXPECT_NE(page.find(frame), std::string::npos) << frame;
+  // Every recorded instant (drift 5 + detumble 51) is a frame of the page.
+  std::size_t frames = 0;
+  for (std::size_t at = page.find("\"poses\""); at != std::string::npos; at = page.find("\"poses\"", at + 1)) ++frames;
+  EXPECT_EQ(frames, 56u);
+  // Without --view, no page.
+  const std::string plain = dir.file("plain");
+  ASSERT_EQ(srexec({kShort, "--output", plain, "--quiet"}).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(plain + "/view.html"));
+}
+
 }  // namespace
 }  // namespace srw
