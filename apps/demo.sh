@@ -39,6 +39,10 @@ echo "== after the grasp: the reference cube tumbling at 3.5 deg/s, captured by 
 "$bin/srexec" data/scenarios/capture_detumble.yaml --output "$out/capture_detumble"
 
 echo
+echo "== approach, capture, detumble: srplan's trajectory flown on the full plant, the grasps closing one by one"
+"$bin/srexec" data/scenarios/capture_approach.yaml --output "$out/capture_approach" --view
+
+echo
 echo "== arm-arm clearance of the paper's initial posture, reference target present"
 "$bin/srclear" data/robots/he2013.yaml --state data/states/paper_initial.yaml --target data/targets/reference.yaml
 
@@ -53,5 +57,8 @@ echo "                                   lyapunov.png, error_log.png"
 echo "  paper_tuned/                     the same with the tuned gains and command shaping (settles in 4.35 s)"
 echo "  capture/                         the capture plan: trajectory.csv, report.json, plots, execute.yaml"
 echo "  capture_run/                     the plan executed by srexec on the full nonlinear plant"
+echo "  capture_detumble/                 the tumbling cube captured and detumbled: history.csv, summary.json, plots"
+echo "  capture_approach/                the approach along the plan, the grasps closing one by one, the detumble"
+echo "                                   (view.html: the robot's motion, the target at its capture pose)"
 echo "  capture/view.html                the plan in 3D, capture_run/view.html the executed capture: open them"
 echo "                                   in a browser (self-contained, offline; play, slider, orbit/pan/zoom)"
