@@ -3,7 +3,9 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <optional>
+#include <random>
 
 #include "control/control_coordinates.hpp"
 #include "core/dynamics.hpp"
@@ -77,6 +79,12 @@ class ClosedLoop {
     q_scratch_ = neutralConfiguration(model);
     u_scratch_ = VecX::Zero(model.nv);
     feedforward_ = VecX::Zero(n_);
+    const SensorActuatorModel& errors = scenario.controller.sensor_actuator;
+    imperfect_ = errors.enabled();
+    noise_.seed(errors.noise_seed);
+    torque_scale_ = errors.torque_scale.size() == n_ ? errors.torque_scale : VecX::Ones(n_);
+    delayed_.assign(static_cast<std::size_t>(std::max(0, errors.delay_periods)), VecX::Zero(n_));
+    plant_torque_ = VecX::Zero(n_);
   }
 
   // Initial plant state: full = [q; u; J = 0], control model = [Theta; Theta_dot].
@@ -105,6 +113,15 @@ class ClosedLoop {
       // The control coordinates are the plant's own here: the singularity of
       // E still ends the run, as on the real plant.
       angleRatesFromAngularVelocity(theta_.head<3>());
+    }
+    sensed_theta_ = theta_;
+    sensed_theta_dot_ = theta_dot_;
+    const SensorActuatorModel& errors = scenario_.controller.sensor_actuator;
+    if (errors.angle_noise > 0.0 || errors.rate_noise > 0.0) {
+      // One draw per coordinate and instant, angles then rates, in a fixed
+      // order: the sequence depends on the seed alone.
+      for (int i = 0; i < n_; ++i) sensed_theta_[i] += errors.angle_noise * gaussian_(noise_);
+      for (int i = 0; i < n_; ++i) sensed_theta_dot_[i] += errors.rate_noise * gaussian_(noise_);
     }
   }
 
@@ -140,7 +157,7 @@ class ClosedLoop {
     const bool inverse_dynamics = scenario_.controller.feedforward == FeedForward::InverseDynamics;
     if (inverse_dynamics) inverseDynamicsFeedForward();
     if (scenario_.controller.attitude_control) {
-      evaluateTrackingLaw(scenario_.controller.gains, Mc_, theta_, theta_dot_, reference_, law_);
+      evaluateTrackingLaw(scenario_.controller.gains, Mc_, sensed_theta_, sensed_theta_dot_, reference_, law_);
       if (inverse_dynamics) law_.Tc += feedforward_ - Mc_ * reference_.acceleration;
       error_ = law_.error;
       if (shaped_) {
@@ -152,14 +169,20 @@ class ClosedLoop {
     } else {
       // Attitude errors hidden from the law (it cannot act on them), reported.
       for (int i = 0; i < 3; ++i) error_[i] = wrappedAngleDifference(reference_.position[i], theta_[i]);
-      reference_.position.head<3>() = theta_.head<3>();
-      reference_.rate.head<3>() = theta_dot_.head<3>();
-      evaluateTrackingLaw(scenario_.controller.gains, law_matrix_, theta_, theta_dot_, reference_, law_);
+      reference_.position.head<3>() = sensed_theta_.head<3>();
+      reference_.rate.head<3>() = sensed_theta_dot_.head<3>();
+      evaluateTrackingLaw(scenario_.controller.gains, law_matrix_, sensed_theta_, sensed_theta_dot_, reference_, law_);
       if (inverse_dynamics) law_.Tc += feedforward_ - law_matrix_ * reference_.acceleration;
       error_.tail(model_.nj) = law_.error.tail(model_.nj);
       law_.Tc.head<3>().setZero();
     }
-    const Vec3 rpy = theta_.head<3>();
+    if (imperfect_) {
+      // Reported errors are the true ones (the law saw the noisy ones).
+      const VecX& goal = shaped_ ? objective_ : reference_position_;
+      for (int i = 0; i < 3; ++i) error_[i] = wrappedAngleDifference(goal[i], theta_[i]);
+      error_.tail(model_.nj) = goal.tail(model_.nj) - theta_.tail(model_.nj);
+    }
+    const Vec3 rpy = sensed_theta_.head<3>();  // the controller's own attitude estimate maps Tc to T_B
     actuatorTorquesFromControlTorque(rpy, law_.Tc, commanded_);
     const ActuatorLimits& limits = scenario_.controller.limits;
     if (dt > 0.0) {
@@ -167,8 +190,18 @@ class ClosedLoop {
     } else {
       for (int i = 0; i < n_; ++i) applied_[i] = std::clamp(commanded_[i], -limits.torque[i], limits.torque[i]);
     }
-    controlTorqueFromActuatorTorques(rpy, applied_, Tc_applied_);
-    Q_.tail(n_) = applied_;
+    plant_torque_ = applied_;
+    if (imperfect_) {
+      if (!delayed_.empty()) {
+        delayed_.push_back(applied_);
+        plant_torque_ = delayed_.front();
+        delayed_.pop_front();
+      }
+      plant_torque_.array() *= torque_scale_.array();
+    }
+    // The control-model plant is driven in control coordinates at its true attitude.
+    controlTorqueFromActuatorTorques(theta_.head<3>(), plant_torque_, Tc_applied_);
+    Q_.tail(n_) = plant_torque_;
   }
 
   // The control torque the reference motion needs on the full plant,
@@ -199,7 +232,7 @@ class ClosedLoop {
       if (full_) {
         const int nx = model_.nq + model_.nv;
         stateDerivative(model_, data_, y.head(nx), Q_, y_dot.head(nx));
-        y_dot.tail<3>() = data_.R_IL[0] * applied_.head<3>();  // d/dt J = R_IB T_B
+        y_dot.tail<3>() = data_.R_IL[0] * plant_torque_.head<3>();  // d/dt J = R_IB T_B
       } else {
         y_dot.head(n_) = y.tail(n_);
         y_dot.tail(n_) = Mc_factor_.solve(Tc_applied_);
@@ -228,6 +261,14 @@ class ClosedLoop {
   VecX error_;  // as reported: the law's e = Theta_d - Theta, or from the set-point (shaping), or with a free attitude
   VecX theta_, theta_dot_, commanded_, applied_, previous_applied_, Tc_applied_, Q_;
   VecX q_scratch_, u_scratch_;
+  // The sensor and actuator model (SensorActuatorModel).
+  bool imperfect_ = false;
+  VecX sensed_theta_, sensed_theta_dot_;  // what the law reads
+  std::mt19937_64 noise_;
+  std::normal_distribution<double> gaussian_;
+  VecX torque_scale_;
+  std::deque<VecX> delayed_;  // torques computed, not yet at the plant (oldest first)
+  VecX plant_torque_;         // what the plant receives over this interval
   VecX feedforward_;  // Tc_ff (FeedForward::InverseDynamics)
   long evaluations_ = 0, model_updates_ = 0;
 };
@@ -332,6 +373,22 @@ void validateScenario(const Model& model, const Scenario& scenario) {
     if (limits.hasRateLimits())
       throw ScenarioError("controller.shaping", "does not model torque_rate_limits; use one or the other");
   }
+  const SensorActuatorModel& errors = controller.sensor_actuator;
+  if (!(errors.angle_noise >= 0.0) || !std::isfinite(errors.angle_noise))
+    throw ScenarioError("controller.sensor_actuator.angle_noise", "must be a finite standard deviation >= 0");
+  if (!(errors.rate_noise >= 0.0) || !std::isfinite(errors.rate_noise))
+    throw ScenarioError("controller.sensor_actuator.rate_noise", "must be a finite standard deviation >= 0");
+  if (errors.torque_scale.size() != 0) {
+    if (errors.torque_scale.size() != n)
+      throw ScenarioError("controller.sensor_actuator.torque_scale", "expected " + std::to_string(n) + " factors");
+    for (int i = 0; i < n; ++i)
+      if (!(errors.torque_scale[i] > 0.0) || !std::isfinite(errors.torque_scale[i]))
+        throw ScenarioError("controller.sensor_actuator.torque_scale", "factors must be finite and positive");
+  }
+  if (errors.delay_periods < 0 || errors.delay_periods > 100000)
+    throw ScenarioError("controller.sensor_actuator.delay_periods", "must be in [0, 100000]");
+  if (errors.enabled() && controller.period == 0.0)
+    throw ScenarioError("controller.sensor_actuator", "needs a positive control period (noise and delay act per period)");
   const AnalysisSettings& analysis = scenario.analysis;
   if (!(analysis.settling_band > 0.0)) throw ScenarioError("analysis.settling_band", "must be positive");
   if (!(analysis.precision > 0.0)) throw ScenarioError("analysis.precision", "must be positive");

@@ -31,6 +31,7 @@
 /// Integrators: classical RK4 with a fixed step (the control period must be
 /// a multiple of it), or Dormand-Prince 5(4) with error control, restarted at
 /// every control instant (the held torque jumps there).
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -64,6 +65,29 @@ enum class FeedForward { ControlModel, InverseDynamics };
 const char* feedForwardName(FeedForward feedforward);  ///< "control_model", "inverse_dynamics"
 enum class IntegratorKind { RungeKutta4, DormandPrince };
 
+/// What stands between the controller and the plant on a real spacecraft,
+/// applied inside the loop at the control rate (all off by default; needs a
+/// positive control period). Measurement: at every control instant the law
+/// reads Theta + n_Theta, Theta_dot + n_rate, with n_i independent zero-mean
+/// Gaussian white noise of standard deviation `angle_noise` [rad] and
+/// `rate_noise` [rad/s] drawn from std::mt19937_64 seeded by `noise_seed`
+/// (a run is reproducible bit for bit). The control mass matrix is still
+/// computed at the true configuration (a 1e-4 rad error in it changes the
+/// feedback by a relative 1e-4, far below the noise's own effect on it).
+/// Actuation: the torque [T_B; tau] the law computes at t_k (after the
+/// limits) reaches the plant at t_(k + delay_periods) (zero before: a
+/// transport delay of whole periods), multiplied per actuator by
+/// `torque_scale` (1 + the scale error). The history and the actuator
+/// summaries keep the controller's torques; the errors are the true ones.
+struct SensorActuatorModel {
+  double angle_noise = 0.0;     ///< [rad] standard deviation on each measured Theta_i
+  double rate_noise = 0.0;      ///< [rad/s] standard deviation on each measured Theta_dot_i
+  std::uint64_t noise_seed = 1;
+  VecX torque_scale;            ///< size 3 + nj, > 0; empty: exact actuators
+  int delay_periods = 0;        ///< whole control periods, >= 0
+  bool enabled() const { return angle_noise > 0.0 || rate_noise > 0.0 || torque_scale.size() > 0 || delay_periods > 0; }
+};
+
 struct ControllerSettings {
   TrackingGains gains;
   ControlModelKind model_kind = ControlModelKind::Paper;
@@ -84,6 +108,7 @@ struct ControllerSettings {
   /// Needs a set-point reference and a controlled attitude.
   CommandShaping shaping;
   FeedForward feedforward = FeedForward::ControlModel;
+  SensorActuatorModel sensor_actuator;  ///< noise, scale errors, delay (off by default)
 };
 
 struct SimulationSettings {
