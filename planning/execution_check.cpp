@@ -46,12 +46,18 @@ Scenario executionScenario(const Model& model, const std::string& robot_file, co
 ExecutionCheck checkExecution(const Model& model, const Scenario& scenario, const CollisionModel& full,
                               const CollisionModel& grasp, double t_pregrasp, double margin, double resolution,
                               const std::vector<GraspGoal>& goals, const ExecutionOptions& options) {
-  ExecutionCheck check;
-  check.run = true;
   RunOptions run;
   run.record_history = true;
   run.conservation_checks = false;
   const SimulationResult result = simulate(model, scenario, run);
+  return checkExecutedMotion(model, result, full, grasp, t_pregrasp, margin, resolution, goals, options);
+}
+
+ExecutionCheck checkExecutedMotion(const Model& model, const SimulationResult& result, const CollisionModel& full,
+                                   const CollisionModel& grasp, double t_pregrasp, double margin, double resolution,
+                                   const std::vector<GraspGoal>& goals, const ExecutionOptions& options) {
+  ExecutionCheck check;
+  check.run = true;
   check.status = statusName(result.status);
   check.wall_time = result.wall_time;
   check.limits_respected = result.limits_respected;

@@ -77,4 +77,11 @@ ExecutionCheck checkExecution(const Model& model, const Scenario& scenario, cons
                               const CollisionModel& grasp, double t_pregrasp, double margin, double resolution,
                               const std::vector<GraspGoal>& goals, const ExecutionOptions& options = {});
 
+/// The same check of a run already made (`result` must hold its history:
+/// RunOptions::record_history), for callers that keep the run itself (the
+/// Monte-Carlo campaigns write its history and read its settling figures).
+ExecutionCheck checkExecutedMotion(const Model& model, const SimulationResult& result, const CollisionModel& full,
+                                   const CollisionModel& grasp, double t_pregrasp, double margin, double resolution,
+                                   const std::vector<GraspGoal>& goals, const ExecutionOptions& options = {});
+
 }  // namespace srw
