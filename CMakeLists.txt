@@ -80,6 +80,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/control/tuning/CMakeLists.txt)
   add_subdirectory(control/tuning)  # srw_tuning: gain tuning (NLopt) on the executor
 endif()
 add_subdirectory(planning)
+add_subdirectory(campaign)  # srw_campaign: Monte-Carlo campaigns (planning + control)
 add_subdirectory(view)      # srw_view: the HTML 3D view (core + collision only)
 add_subdirectory(apps)
 

@@ -28,3 +28,6 @@ endif()
 if(TARGET srw_view AND TARGET srw_planning AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/srview.cpp)
   srw_add_app(srview srw_view srw_planning)  # planning: a capture target's handles
 endif()
+if(TARGET srw_campaign AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/srcampaign.cpp)
+  srw_add_app(srcampaign srw_campaign)
+endif()
