@@ -39,6 +39,13 @@ echo "== after the grasp: the reference cube tumbling at 3.5 deg/s, captured by 
 "$bin/srexec" data/scenarios/capture_detumble.yaml --output "$out/capture_detumble"
 
 echo
+echo "== a Monte-Carlo campaign of the reference capture: 12 samples of data/campaigns/reference_capture.yaml"
+echo "   (target 5 cm / 2 deg / 10 % mass, sensor noise 1e-4 rad, torque scale 2 %, delay 0-2 periods),"
+echo "   each planned, executed on the full plant and verified, on worker processes"
+rm -rf "$out/campaign"
+"$bin/srcampaign" data/campaigns/reference_capture.yaml --samples 12 --output "$out/campaign"
+
+echo
 echo "== arm-arm clearance of the paper's initial posture, reference target present"
 "$bin/srclear" data/robots/he2013.yaml --state data/states/paper_initial.yaml --target data/targets/reference.yaml
 
@@ -53,5 +60,7 @@ echo "                                   lyapunov.png, error_log.png"
 echo "  paper_tuned/                     the same with the tuned gains and command shaping (settles in 4.35 s)"
 echo "  capture/                         the capture plan: trajectory.csv, report.json, plots, execute.yaml"
 echo "  capture_run/                     the plan executed by srexec on the full nonlinear plant"
+echo "  campaign/                        the campaign: summary.md (success rate and Wilson interval, worst samples,"
+echo "                                   sensitivities), summary.json, records.jsonl, plots/*.png"
 echo "  capture/view.html                the plan in 3D, capture_run/view.html the executed capture: open them"
 echo "                                   in a browser (self-contained, offline; play, slider, orbit/pan/zoom)"

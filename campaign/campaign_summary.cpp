@@ -226,11 +226,11 @@ std::string summaryMarkdown(const json& s) {
   md << "\n## Sensitivity (Spearman rank correlation)\n\n| parameter | with failure | with " << s["worst_by"].get<std::string>()
      << " |\n|---|---|---|\n";
   for (auto it = s["sensitivity"].begin(); it != s["sensitivity"].end(); ++it) {
-    md << "| " << it.key();
+    md << "| " << it.key();  // "-": not defined (every sample succeeded, or the figure is constant)
     for (auto v = it.value().begin(); v != it.value().end(); ++v) {
       md << " | ";
       if (v.value().is_number()) md << v.value().get<double>();
-      else md << "- (constant)";
+      else md << "-";
     }
     md << " |\n";
   }

@@ -167,6 +167,30 @@ TEST(SrcampaignCli, KilledAtARandomMomentThenResumedGivesTheSameSummary) {
   EXPECT_EQ(summary(out), summary(referenceRun()));
 }
 
+// The planning modes: two samples of the reference campaign planned and
+// executed by two worker processes; --sample 1 alone gives record 1 bit for
+// bit (the planner, the executor with its noise, the verification).
+TEST(SrcampaignCli, PlannedSamplesInProcessesEqualTheSampleAlone) {
+  const testing::TemporaryDirectory dir("srcampaign_plan");
+  const std::string campaign = SRW_DATA_DIR "/campaigns/reference_capture.yaml";
+  const std::string out = dir.file("plan"), one = dir.file("one");
+  const testing::CommandResult r = run({campaign, "--samples", "2", "--output", out, "--processes", "2", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto planned = records(out);
+  ASSERT_EQ(planned.size(), 2u);
+  const json record = json::parse(planned.at(1));
+  EXPECT_EQ(record["plan"]["status"], "success") << record.dump(2);
+  EXPECT_EQ(record["execution"]["status"], "completed") << record.dump(2);
+  const testing::CommandResult s = run({campaign, "--sample", "1", "--output", one, "--quiet"});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  std::ifstream in(one + "/record.json");
+  json alone = json::parse(in);
+  alone.erase("wall_time_s");
+  EXPECT_EQ(alone.dump(), planned.at(1));
+  EXPECT_TRUE(fs::exists(one + "/trajectory.csv"));
+  EXPECT_TRUE(fs::exists(one + "/plan_report.json"));
+}
+
 TEST(SrcampaignCli, ARunWithRecordsIsNotOverwrittenWithoutResume) {
   const testing::CommandResult r = run({kExecute, "--output", referenceRun(), "--quiet"});
   EXPECT_EQ(r.exit_code, 2);
