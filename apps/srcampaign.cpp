@@ -92,10 +92,11 @@ int runCampaign(const Campaign& campaign, const std::string& output_dir, int thr
   const bool mpi = launchedUnderMpi();
   const fs::path dir(output_dir);
   const std::string records_file = (dir / "records.jsonl").string();
-  // Every rank reads the same records (a shared file system, or only rank 0
-  // has them: then the others only need the pending list, which rank 0 owns).
   std::map<int, json> done;
-  if (fs::exists(records_file)) {
+  // Under MPI only rank 0 looks at the directory: the others would race
+  // with its first writes (and only its list of pending samples counts).
+  const bool checks_output = !mpi || launcherRank() == 0;
+  if (checks_output && fs::exists(records_file)) {
     if (!resume)
       throw std::invalid_argument("--output " + output_dir +
                                   " holds the records of an earlier run: add --resume to continue it, or choose "
@@ -104,9 +105,9 @@ int runCampaign(const Campaign& campaign, const std::string& output_dir, int thr
       throw std::invalid_argument("--resume: " + campaign.file + " differs from the campaign of " + output_dir +
                                   " (campaign.yaml there): a resumed campaign must be the same");
     done = readRecords(records_file, campaign.samples);
-  } else if (fs::exists(dir) && !fs::is_directory(dir)) {
+  } else if (checks_output && fs::exists(dir) && !fs::is_directory(dir)) {
     throw std::invalid_argument("--output " + output_dir + " is not a directory");
-  } else if (fs::exists(dir) && !fs::is_empty(dir) && !resume) {
+  } else if (checks_output && fs::exists(dir) && !fs::is_empty(dir) && !resume) {
     throw std::invalid_argument("--output " + output_dir + " exists and is not empty (and has no records to resume)");
   }
   std::vector<int> pending;

@@ -10,6 +10,7 @@
 // a sample under way records that sample as an error with the signal or
 // exit code (a crash is never lost) and starts another child for the rest.
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -79,6 +80,14 @@ void runSamplesInProcesses(const Campaign& campaign, const std::vector<int>& pen
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     if (pid == 0) {
+      // The apps block SIGINT and SIGTERM for their cleanup thread, which a
+      // fork does not copy: unblocked, they end the worker (the parent
+      // keeps the records; nothing of the worker's needs cleaning).
+      sigset_t signals;
+      sigemptyset(&signals);
+      sigaddset(&signals, SIGINT);
+      sigaddset(&signals, SIGTERM);
+      ::pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);
       ::signal(SIGPIPE, SIG_DFL);
       for (const Worker& w : workers) {
         if (w.to_child >= 0) ::close(w.to_child);

@@ -102,6 +102,14 @@ bool launchedUnderMpi() {
   return false;
 }
 
+int launcherRank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
+    const char* value = std::getenv(name);
+    if (value) return std::atoi(value);
+  }
+  return 0;
+}
+
 #ifndef SRW_HAVE_MPI
 bool runSamplesMpi(const Campaign&, const std::vector<int>&, int, const std::function<void(const nlohmann::json&)>&) {
   throw std::invalid_argument("this srcampaign was built without MPI (install libopenmpi-dev and reconfigure)");

@@ -76,6 +76,11 @@ void runSamplesInProcesses(const Campaign& campaign, const std::vector<int>& pen
 /// rank (and the build has MPI).
 bool launchedUnderMpi();
 
+/// This process's rank as the MPI launcher set it in the environment (0
+/// when not launched by one), known before MPI is initialised: only rank 0
+/// checks and writes the output directory.
+int launcherRank();
+
 /// The MPI run (campaign_mpi.cpp): rank 0 hands out the `pending` indices
 /// on request (dynamic: a rank that finishes asks for more), runs samples on
 /// `threads` threads of its own as well, and calls `finished` for every
