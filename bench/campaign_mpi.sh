@@ -10,7 +10,7 @@ app="$build/apps/srcampaign"
 mpirun=$(command -v mpirun || true)
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
-samples=$(sed -n 's/^samples: *//p' "$campaign")
+samples=${4:-$(sed -n 's/^samples: *//p' "$campaign")}
 median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 measure() {  # label, command...
   local label=$1; shift
@@ -19,7 +19,7 @@ measure() {  # label, command...
     rm -rf "$scratch/out"
     local start end
     start=$(date +%s.%N)
-    "$@" "$campaign" --output "$scratch/out" --quiet
+    "$@" "$campaign" --samples "$samples" --output "$scratch/out" --quiet
     end=$(date +%s.%N)
     times+=("$(echo "$end - $start" | bc)")
   done
