@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # srcampaign's throughput on threads, worker processes and MPI ranks, same campaign, same
-# machine: the MPI overhead. bench/campaign_mpi.sh BUILD_DIR [CAMPAIGN] [REPEATS]
+# machine: the MPI overhead. bench/campaign_mpi.sh BUILD_DIR [CAMPAIGN] [REPEATS] [SAMPLES]
+# (SAMPLES: the campaign's first SAMPLES samples; default all of them)
 # Prints the median wall time of each configuration and samples/s.
 set -euo pipefail
 build=${1:-build}
