@@ -43,6 +43,13 @@ echo "== approach, capture, detumble: srplan's trajectory flown on the full plan
 "$bin/srexec" data/scenarios/capture_approach.yaml --output "$out/capture_approach" --view
 
 echo
+echo "== a Monte-Carlo campaign of the reference capture: 12 samples of data/campaigns/reference_capture.yaml"
+echo "   (target 5 cm / 2 deg / 10 % mass, sensor noise 1e-4 rad, torque scale 2 %, delay 0-2 periods),"
+echo "   each planned, executed on the full plant and verified, on worker processes"
+rm -rf "$out/campaign"
+"$bin/srcampaign" data/campaigns/reference_capture.yaml --samples 12 --output "$out/campaign"
+
+echo
 echo "== arm-arm clearance of the paper's initial posture, reference target present"
 "$bin/srclear" data/robots/he2013.yaml --state data/states/paper_initial.yaml --target data/targets/reference.yaml
 
@@ -60,5 +67,7 @@ echo "  capture_run/                     the plan executed by srexec on the full
 echo "  capture_detumble/                 the tumbling cube captured and detumbled: history.csv, summary.json, plots"
 echo "  capture_approach/                the approach along the plan, the grasps closing one by one, the detumble"
 echo "                                   (view.html: the robot's motion, the target at its capture pose)"
+echo "  campaign/                        the campaign: summary.md (success rate and Wilson interval, worst samples,"
+echo "                                   sensitivities), summary.json, records.jsonl, plots/*.png"
 echo "  capture/view.html                the plan in 3D, capture_run/view.html the executed capture: open them"
 echo "                                   in a browser (self-contained, offline; play, slider, orbit/pan/zoom)"
