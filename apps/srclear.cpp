@@ -9,6 +9,7 @@
 #include "collision/target_file.hpp"
 #include "collision/trajectory_clearance.hpp"
 #include "core/kinematics.hpp"
+#include "core/output_file.hpp"
 #include "core/robot_file.hpp"
 #include "core/state_file.hpp"
 
@@ -142,7 +143,7 @@ int main(int argc, char** argv) {
         out["violation"] = nullptr;
       }
       out["clear"] = clear;
-      std::cout << out.dump(2) << "\n";
+      std::cout << finiteJsonText(out, "srclear's report") << "\n";
     } else {
       std::printf("srclear: robot %s (%s)%s%s\n", model.name.c_str(), robot_file.c_str(),
                   target_file.empty() ? "" : ", target ", target_file.empty() ? "" : target_name.c_str());

@@ -96,7 +96,7 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
   progress.finish();
 
   writeFileAtomically(out.file("history.csv"), historyCsv(model, result));
-  writeFileAtomically(out.file("summary.json"), summaryJson(model, scenario, result));
+  writeJsonAtomically(out.file("summary.json"), summaryJson(model, scenario, result));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
   if (view)
     writeFileAtomically(out.file("view.html"),

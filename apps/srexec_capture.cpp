@@ -113,7 +113,7 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
   const int n = static_cast<int>(welds.size());
   StagedDirectory out(output_dir);
   writeFileAtomically(out.file("history.csv"), captureHistoryCsv(drift, result, scenario.drift_duration, n));
-  writeFileAtomically(out.file("summary.json"), captureSummaryJson(scenario, result, n));
+  writeJsonAtomically(out.file("summary.json"), captureSummaryJson(scenario, result, n));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
   std::string error = "nothing to plot (fewer than two recorded instants)";
   const bool plotted = drift.size() + result.history.size() >= 2 &&

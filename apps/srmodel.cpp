@@ -167,8 +167,7 @@ int drift(const Model& model, const RobotState& state, double duration, const st
       {"max_angular_momentum_drift_kg_m2_s", worst_angular},
       {"initial_linear_momentum", toJson(h0.linear)},
       {"initial_angular_momentum_about_com", toJson(h0.angular_about_com)}};
-  requireFiniteJson(summary, "drift_summary.json");
-  writeFileAtomically(out.file("drift_summary.json"), summary.dump(2) + "\n");
+  writeJsonAtomically(out.file("drift_summary.json"), summary);
 
   std::string error;
   const std::string dir = out.path();
@@ -272,8 +271,7 @@ int main(int argc, char** argv) {
     if (drifting) return drift(model, *state, drift_seconds, output_dir, quiet);
     if (state) {
       const json result = evaluate(model, *state);
-      srw::requireFiniteJson(result, "the evaluation at " + state_file);
-      std::cout << result.dump(2) << "\n";
+      std::cout << srw::finiteJsonText(result, "the evaluation at " + state_file) << "\n";
     } else if (mjcf_file.empty() && urdf_file.empty() && srdf_file.empty()) {
       printSummary(model, std::cout);
     }

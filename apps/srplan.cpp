@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
       }
     }
     report["files"] = files;
-    writeFileAtomically(out.file("report.json"), report.dump(2) + "\n");
+    writeJsonAtomically(out.file("report.json"), report);
     out.commit();
 
     if (!quiet) {

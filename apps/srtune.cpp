@@ -115,7 +115,7 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
 
   const bool tuned = result.status == TuningResult::Status::Tuned;
   StagedDirectory out(output_dir);
-  writeFileAtomically(out.file("report.json"), tuningReportJson(model, scenario, settings, result, bounds));
+  writeJsonAtomically(out.file("report.json"), tuningReportJson(model, scenario, settings, result, bounds));
   writeFileAtomically(out.file("convergence.csv"), convergenceCsv(result));
   std::string error = "no evaluation finished within the budget: nothing to plot";
   bool plotted = !result.evaluations.empty() &&
@@ -132,7 +132,7 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
     tuned_scenario.controller.shaping = result.tuned_shaping;
     const SimulationResult& run = result.tuned_runs.front();
     writeFileAtomically(out.file("history.csv"), historyCsv(model, run));
-    writeFileAtomically(out.file("summary.json"), summaryJson(model, tuned_scenario, run));
+    writeJsonAtomically(out.file("summary.json"), summaryJson(model, tuned_scenario, run));
     std::string plot_error;
     if (!apps::runGnuplot(plotScript(model, tuned_scenario, out.path(), "history.csv"), plot_error)) {
       plotted = false;

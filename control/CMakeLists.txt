@@ -15,5 +15,5 @@ add_library(srw_control
   capture_scenario.cpp
 )
 target_include_directories(srw_control PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(srw_control PUBLIC srw_core PRIVATE nlohmann_json::nlohmann_json srw_warnings)
+target_link_libraries(srw_control PUBLIC srw_core nlohmann_json::nlohmann_json PRIVATE srw_warnings)
 target_compile_features(srw_control PUBLIC cxx_std_17)

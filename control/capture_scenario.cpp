@@ -140,7 +140,7 @@ std::string captureHistoryCsv(const std::vector<DetumbleSample>& drift, const Ca
   return out.str();
 }
 
-std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds) {
+nlohmann::json captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds) {
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["status"] = statusName(result.status);
@@ -178,7 +178,7 @@ std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDet
   detumble["real_time_factor"] = result.real_time_factor;
   j["detumble"] = detumble;
   j["welds"] = welds;
-  return j.dump(2) + "\n";
+  return j;
 }
 
 std::string capturePlotScript(const std::string& directory, const std::string& history, int welds) {

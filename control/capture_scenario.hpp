@@ -29,6 +29,7 @@
 /// base held), in place of a simulated approach; their residual velocity at
 /// the grasp is then the handles' own. Unknown keys and non-physical values
 /// are InputErrors naming the file and the field.
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "control/capture_detumble.hpp"
@@ -65,8 +66,9 @@ std::string scenarioFormat(const std::string& file_name);
 std::string captureHistoryCsv(const std::vector<DetumbleSample>& drift, const CaptureDetumbleResult& result,
                               double drift_duration, int welds);
 
-/// summary.json of a capture run.
-std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds);
+/// summary.json of a capture run (written by writeJsonAtomically: a
+/// non-finite figure is an error, exit 3).
+nlohmann::json captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds);
 
 /// A gnuplot script writing the capture run's plots (PNG) into the output
 /// directory from its history.csv.

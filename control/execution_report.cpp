@@ -132,7 +132,7 @@ std::string historyCsv(const Model& model, const SimulationResult& result) {
   return std::move(csv.text());
 }
 
-std::string summaryJson(const Model& model, const Scenario& scenario, const SimulationResult& result) {
+nlohmann::json summaryJson(const Model& model, const Scenario& scenario, const SimulationResult& result) {
   json coordinates = json::array();
   for (const CoordinateSummary& c : result.coordinates)
     coordinates.push_back({{"name", c.name},
@@ -231,7 +231,7 @@ std::string summaryJson(const Model& model, const Scenario& scenario, const Simu
       {"actuators", actuators},
       {"flags", runQualityFlags(scenario, result)},
       {"units", "SI: rad, rad/s, N m, s, kg m/s, kg m^2/s; attitude = roll, pitch, yaw of R_IB = Rz Ry Rx"}};
-  return summary.dump(2) + "\n";
+  return summary;
 }
 
 std::vector<std::string> runQualityFlags(const Scenario& scenario, const SimulationResult& result) {

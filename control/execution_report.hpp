@@ -3,6 +3,7 @@
 /// What an executor run reports, as text: the CSV time history, the summary
 /// JSON and the gnuplot script of its plots. srexec writes them; the gain
 /// tuner reuses them for its tuned run. No file access here.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,10 @@ std::string historyCsv(const Model& model, const SimulationResult& result);
 /// coordinate initial/final/peak error and settling time, per actuator peak
 /// commanded/applied torque, saturated fraction and sign changes, the
 /// Lyapunov function's behaviour, momentum drifts, wall time and real-time
-/// factor. NaN and infinity are written as null.
-std::string summaryJson(const Model& model, const Scenario& scenario, const SimulationResult& result);
+/// factor. `null` where a figure does not apply (no torque limit, never
+/// settled, no fixed step); any other non-finite number makes the writer
+/// (writeJsonAtomically, core/output_file.hpp) refuse the file (exit 3).
+nlohmann::json summaryJson(const Model& model, const Scenario& scenario, const SimulationResult& result);
 
 /// Thresholds of the run-quality flags (a completed run that should not be
 /// trusted as a normal one): chatter, more than kChatterSignChangesPerSecond

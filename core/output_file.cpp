@@ -87,7 +87,14 @@ void abandonPendingOutputs() {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
-  if (fs::path(path).extension() == ".csv") requireFiniteCsv(content, fs::path(path).filename().string());
+  const fs::path extension = fs::path(path).extension();
+  if (extension == ".json")
+    throw std::logic_error(path + ": JSON is written by writeJsonAtomically (it checks that every number is finite)");
+  if (extension == ".csv") requireFiniteCsv(content, fs::path(path).filename().string());
+  detail::writeTextAtomically(path, content);
+}
+
+void detail::writeTextAtomically(const std::string& path, const std::string& content) {
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   registerPending(temporary);
   {

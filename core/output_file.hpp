@@ -13,8 +13,17 @@
 namespace srw {
 
 /// Writes `content` to `path` atomically; throws std::runtime_error naming
-/// the path when it cannot.
+/// the path when it cannot. A `.csv` text is checked for infinities first
+/// (requireFiniteCsv); a `.json` path is refused (std::logic_error): JSON
+/// goes through writeJsonAtomically, which checks the numbers before they
+/// are spelled (nlohmann::json spells NaN and infinity `null`, so a text
+/// check after the fact cannot see them).
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+namespace detail {
+/// writeFileAtomically without the file-type checks (for writeJsonAtomically).
+void writeTextAtomically(const std::string& path, const std::string& content);
+}  // namespace detail
 
 /// The file every StagedDirectory puts in its directory: an existing output
 /// directory without it (and not empty) was not written by the workbench and
@@ -90,6 +99,26 @@ void requireFiniteJson(const Json& value, const std::string& what, const std::st
   } else if (value.is_array()) {
     for (std::size_t i = 0; i < value.size(); ++i) requireFiniteJson(value[i], what, path + "[" + std::to_string(i) + "]");
   }
+}
+
+/// The one way the workbench spells JSON (files and standard output):
+/// `value.dump(indent)` after requireFiniteJson, so a NaN or infinity is an
+/// error (exit 3) naming `what` and the field, never a silent `null`. A
+/// `null` the caller put there itself (a quantity that does not apply: no
+/// torque limit, never settled) is written as such. `indent` < 0: compact.
+template <typename Json>
+std::string finiteJsonText(const Json& value, const std::string& what, int indent = 2) {
+  requireFiniteJson(value, what);
+  return value.dump(indent);
+}
+
+/// Writes `value` as pretty JSON (finiteJsonText, named by the file name)
+/// to `path` atomically; nothing is written when a number is not finite.
+template <typename Json>
+void writeJsonAtomically(const std::string& path, const Json& value) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  detail::writeTextAtomically(path, finiteJsonText(value, name) + "\n");
 }
 
 /// Throws NonFiniteOutput naming `what`, the column (from the header line)

@@ -11,6 +11,7 @@
 
 #include "collision/clearance.hpp"
 #include "core/kinematics.hpp"
+#include "core/output_file.hpp"
 #include "core/rotation.hpp"
 #include "view/page_assets.hpp"
 
@@ -119,7 +120,7 @@ std::string htmlEscaped(const std::string& text) {
 
 // Inside <script>, "</" could end the element early; JSON allows "<\/".
 std::string scriptSafeJson(const json& value) {
-  std::string text = value.dump();
+  std::string text = finiteJsonText(value, "the view's scene", -1);
   std::string out;
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size(); ++i) {

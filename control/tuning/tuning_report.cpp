@@ -102,7 +102,7 @@ double boundRatio(const TuningResult& result, const TuningBounds& bounds) {
   return result.tuned_settling_time / bounds.per_axis.time;
 }
 
-std::string tuningReportJson(const Model& model, const Scenario& scenario, const TuningSettings& settings,
+nlohmann::json tuningReportJson(const Model& model, const Scenario& scenario, const TuningSettings& settings,
                              const TuningResult& result, const TuningBounds& bounds) {
   const std::vector<std::string> names = controlCoordinateNames(model);
   json report;
@@ -221,7 +221,7 @@ std::string tuningReportJson(const Model& model, const Scenario& scenario, const
   bound["tuned_over_time_optimal"] =
       number(optimal.solved ? result.tuned_settling_time / optimal.time : kNotANumber);
   report["bound"] = bound;
-  return report.dump(2) + "\n";
+  return report;
 }
 
 std::string convergenceCsv(const TuningResult& result) {

@@ -4,6 +4,7 @@
 /// JSON, the convergence table and the gnuplot script of its plot. The tuned
 /// run's own history, summary and plots are the executor's
 /// (control/execution_report.hpp).
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "control/simulation.hpp"
@@ -30,8 +31,9 @@ double boundRatio(const TuningResult& result, const TuningBounds& bounds);
 /// fraction, overshoot, sign changes, limits) over the full duration, per
 /// case; the search (evaluations, evaluations per second, wall times,
 /// budget_limited, per-chain results); the bounds and the ratio tuned/bound.
-/// NaN and infinity are written as null.
-std::string tuningReportJson(const Model& model, const Scenario& scenario, const TuningSettings& settings,
+/// `null` where a figure does not apply (not settled, no bound, no gains);
+/// any other non-finite number makes the writer refuse the file (exit 3).
+nlohmann::json tuningReportJson(const Model& model, const Scenario& scenario, const TuningSettings& settings,
                              const TuningResult& result, const TuningBounds& bounds);
 
 /// One row per evaluation, chain by chain: chain, index, stage (global /

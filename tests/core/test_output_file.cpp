@@ -105,6 +105,36 @@ TEST(NonFiniteOutput, CsvWritesRefuseInfinityNamingColumnAndRow) {
   EXPECT_NO_THROW(writeFileAtomically(file, "a,b\n1,nan\n"));
 }
 
+TEST(NonFiniteOutput, JsonFilesGoThroughTheOneGuardedWriter) {
+  const testing::TemporaryDirectory dir("finite_json");
+  const std::string file = (fs::path(dir.path()) / "summary.json").string();
+  nlohmann::json value = {{"status", "completed"}, {"lyapunov", {{"V_final", 0.5}}}, {"settling_time_s", nullptr}};
+  // A null the caller wrote (a figure that does not apply) stays a null.
+  writeJsonAtomically(file, value);
+  EXPECT_EQ(nlohmann::json::parse(testing::readFile(file)), value);
+  // NaN and infinity: nlohmann::json would print `null`; the writer refuses,
+  // names the file and the field, and leaves the earlier file as it was.
+  for (const double bad : {std::numeric_limits<double>::infinity(), std::nan("")}) {
+    nlohmann::json broken = value;
+    broken["lyapunov"]["V_final"] = bad;
+    try {
+      writeJsonAtomically(file, broken);
+      ADD_FAILURE() << bad << " written";
+    } catch (const NonFiniteOutput& e) {
+      EXPECT_NE(std::string(e.what()).find("summary.json: lyapunov.V_final is"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(nlohmann::json::parse(testing::readFile(file)), value);
+    EXPECT_THROW(finiteJsonText(broken, "stdout"), NonFiniteOutput);
+  }
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename(), "summary.json") << "left behind: " << entry.path();
+  // The unchecked text writer refuses JSON files: no JSON bypasses the check.
+  EXPECT_THROW(writeFileAtomically((fs::path(dir.path()) / "report.json").string(), "{\"a\": null}\n"),
+               std::logic_error);
+  EXPECT_FALSE(fs::exists(fs::path(dir.path()) / "report.json"));
+  EXPECT_EQ(finiteJsonText(nlohmann::json{{"a", 1.5}}, "x", -1), "{\"a\":1.5}");
+}
+
 TEST(CsvTable, OneReaderForTrailingCommasCommentsAndRangeErrors) {
   const CsvTable table = parseCsvTable("# comment\n\ntime, a ,b\n0,1,2\n# another\n1,3,4\n", "t.csv");
   ASSERT_EQ(table.header.fields, (std::vector<std::string>{"time", "a", "b"}));
