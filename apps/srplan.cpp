@@ -12,6 +12,7 @@
 #include "apps/support/app_main.hpp"
 #include "apps/support/capture_view.hpp"
 #include "apps/support/gnuplot.hpp"
+#include "core/input_bounds.hpp"
 #include "core/joint_trajectory.hpp"
 #include "core/output_file.hpp"
 #include "core/robot_file.hpp"
@@ -20,11 +21,48 @@
 #include "core/yaml_field.hpp"
 #include "control/scenario.hpp"
 #include "planning/capture_planner.hpp"
+#include "planning/plan_cost.hpp"
 
 namespace {
 
 using namespace srw;
 using nlohmann::json;
+
+// What a plan may cost without --allow-long-run: ten minutes of planning
+// (30 x the default budget of 20 s), and the execution check of a trajectory
+// within srexec's budget of 1e6 integration steps (about 5000 s at the
+// execution period of 5 ms: minutes of wall time).
+constexpr double kWallTimeBudget = 600.0;
+constexpr double kExecutionStepBudget = 1e6;
+
+// Refuses (exit 2) options whose projected cost is unreasonable, before
+// any work; beyond the hard limits even --allow-long-run does not help.
+void checkProjectedCost(const CapturePlannerOptions& options, bool allow_long_run) {
+  if (!(options.time_budget <= 86400.0))
+    throw std::invalid_argument("--time-budget: at most 86400 s (a day); got " + std::to_string(options.time_budget));
+  if (!(options.duration <= bounds::kMaxDuration))
+    throw std::invalid_argument("--duration: at most 1e+06 s (the workbench's longest duration, core/input_bounds.hpp); "
+                                "got " + std::to_string(options.duration));
+  if (allow_long_run) return;
+  const ProjectedPlanCost cost = projectedPlanCost(options);
+  char problem[400];
+  if (cost.wall_time > kWallTimeBudget) {
+    std::snprintf(problem, sizeof problem,
+                  "--time-budget: the plan may take %g s of wall time (sampling and optimisation; the asymptotically "
+                  "optimal planners use all of it), more than the budget of %g s. Give --allow-long-run to plan anyway",
+                  cost.wall_time, kWallTimeBudget);
+    throw std::invalid_argument(problem);
+  }
+  if (cost.execution_steps > kExecutionStepBudget) {
+    std::snprintf(problem, sizeof problem,
+                  "--duration: checking the plan by executing it needs at least %.3g integration steps (%g s + %g s "
+                  "settling at %g s), more than the budget of %.0e (minutes of wall time). Give --allow-long-run to plan "
+                  "anyway",
+                  cost.execution_steps, options.duration, options.execution.settle_time, options.execution.period,
+                  kExecutionStepBudget);
+    throw std::invalid_argument(problem);
+  }
+}
 
 json toJson(const Vec3& v) { return json::array({v[0], v[1], v[2]}); }
 
@@ -146,11 +184,13 @@ int main(int argc, char** argv) {
       "scenario tracking it), DIR/report.json, DIR/history.csv and PNG plots.\n"
       "Exit codes: 0 planned; 1 no plan (unreachable handle, target overlapping the robot, no path\n"
       "in the time budget, ...: report.json says which, no trajectory) or the optimiser failed\n"
-      "(the trajectory is the sampled path, flagged); 2 bad input; 3 internal error."};
+      "(the trajectory is the sampled path, flagged); 2 bad input (among it a projected cost beyond\n"
+      "600 s of planning or 1e6 integration steps of the execution check: --allow-long-run); 3 internal\n"
+      "error. SIGINT/SIGTERM: exit 130/143, nothing left behind."};
   std::string target_file, robot_file, start_file, output_dir, base_mode = "free", planner = "rrtconnect";
   double margin = 0.02, time_budget = 20.0, duration = 0.0;
   unsigned int seed = 1;
-  bool quiet = false, view = false, force = false;
+  bool quiet = false, view = false, force = false, allow_long_run = false;
   app.add_option("target", target_file, "target file (YAML, srw-target/1 with mass and handles)")->required();
   app.add_option("--robot", robot_file, "robot file (YAML, srw-robot/1); default: the scenario's");
   app.add_option("--start", start_file, "start state (srw-state/1) or scenario (srw-scenario/1: its initial_state)")
@@ -167,10 +207,19 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "no progress or summary lines");
   app.add_flag("--view", view, "also write DIR/view.html: the plan in 3D (srview's page)");
   app.add_flag("--force", force, "replace an existing output directory the workbench did not write");
+  app.add_flag("--allow-long-run", allow_long_run,
+               "plan even when the projected cost exceeds 600 s of planning or 1e6 integration steps of the "
+               "execution check (refused by default)");
   if (const auto exit_code = apps::parseCommandLine(app, argc, argv)) return *exit_code;
 
   return apps::runApp("srplan", [&] {
     checkOutputDirectory(output_dir, force);
+    {
+      CapturePlannerOptions requested;
+      requested.time_budget = time_budget;
+      requested.duration = duration;
+      checkProjectedCost(requested, allow_long_run);
+    }
     const Start start = loadStart(start_file, robot_file);
     const Model model = loadRobotFile(start.robot_file);
     const CaptureTarget target = loadCaptureTarget(model, target_file);

@@ -56,8 +56,15 @@ class ProgressBar {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+// Integration steps a tuning may take without --allow-long-run (projected by
+// projectedTuningCost, an upper bound): minutes of wall time at the
+// ~5e5 steps/s the tuner's runs reach on two threads (no momentum
+// bookkeeping); 8 x the largest file of data/tuning (paper_shaped.yaml on
+// paper.yaml: 1.3e7), 10 x the defaults (1200 evaluations: 9.6e6).
+constexpr double kTuningStepBudget = 1e8;
+
 int tune(const std::string& scenario_file, const std::string& tuning_file, const std::string& output_dir,
-         std::optional<unsigned> seed, bool quiet, bool force) {
+         std::optional<unsigned> seed, bool quiet, bool force, bool allow_long_run) {
   checkOutputDirectory(output_dir, force);
   const LoadedScenario loaded = loadScenarioFile(scenario_file);
   const Model& model = loaded.model;
@@ -74,6 +81,23 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
   } catch (const InputError& error) {
     throw error.inFile(settings_file.empty() ? scenario_file : settings_file,
                        settings_file == scenario_file ? "tuning." : "");
+  }
+  const ProjectedTuningCost cost = projectedTuningCost(loaded.scenario, settings);
+  if (cost.total_steps > kTuningStepBudget && !allow_long_run) {
+    char problem[480];
+    std::snprintf(problem, sizeof problem,
+                  "the tuning needs up to %.3g integration steps (%d case%s x (2 full runs of %.3g steps + %.0f "
+                  "evaluations x %.3g steps)), more than the budget of %.0e, minutes of wall time (search.max_wall_time "
+                  "%g s may stop the search, not the full runs). Give --allow-long-run to run it anyway",
+                  cost.total_steps, cost.cases, cost.cases == 1 ? "" : "s", cost.full_run_steps, cost.evaluations,
+                  cost.evaluation_steps, kTuningStepBudget, settings.max_wall_time);
+    // Named where the cost comes from: an evaluation limit above the default,
+    // else the robust cases, else the scenario's duration and step.
+    const std::string prefix = settings_file == scenario_file ? "tuning." : "";
+    if (cost.evaluations > TuningSettings{}.max_evaluations)
+      throw InputError(settings_file, prefix + "search.max_evaluations", problem);
+    if (cost.cases > 1) throw InputError(settings_file, prefix + "robust", problem);
+    throw InputError(scenario_file, "simulation.duration", problem);
   }
   Scenario scenario = loaded.scenario;
   if (settings.settling_band) scenario.analysis.settling_band = *settings.settling_band;
@@ -181,10 +205,11 @@ int main(int argc, char** argv) {
       "Writes DIR/gains.yaml (srexec reads it as `controller.gains: {file: gains.yaml}`), DIR/report.json,\n"
       "DIR/convergence.csv and .png, and the executor's history, summary and plots of the tuned run.\n"
       "Exit codes: 0 tuned, 1 the best gains found do not settle or converge (report written, no gains file),\n"
-      "2 bad input (nothing written), 3 internal error."};
+      "2 bad input (nothing written; among it a projected cost over 1e8 integration steps), 3 internal error.\n"
+      "SIGINT/SIGTERM: exit 130/143, nothing left behind."};
   std::string scenario_file, tuning_file, output_dir;
   unsigned seed_value = 0;
-  bool quiet = false, force = false;
+  bool quiet = false, force = false, allow_long_run = false;
   app.add_option("scenario", scenario_file, "scenario file (YAML, srw-scenario/1)")->required();
   app.add_option("--tuning,-t", tuning_file,
                  "tuning file (YAML, srw-tuning/1); without it the scenario's `tuning:` section, or the defaults");
@@ -193,8 +218,11 @@ int main(int argc, char** argv) {
       app.add_option("--seed,-s", seed_value, "random seed of the search (overrides the tuning file's)");
   app.add_flag("--quiet,-q", quiet, "no progress bar or summary lines");
   app.add_flag("--force", force, "replace an existing output directory the workbench did not write");
+  app.add_flag("--allow-long-run", allow_long_run,
+               "run even when the projected cost exceeds 1e8 integration steps (refused by default)");
   if (const auto code = srw::apps::parseCommandLine(app, argc, argv)) return *code;
   std::optional<unsigned> seed;
   if (seed_option->count() > 0) seed = seed_value;
-  return srw::apps::runApp("srtune", [&] { return tune(scenario_file, tuning_file, output_dir, seed, quiet, force); });
+  return srw::apps::runApp("srtune", [&] { return tune(scenario_file, tuning_file, output_dir, seed, quiet, force, allow_long_run);
+  });
 }

@@ -339,6 +339,21 @@ const char* tuningStatusName(TuningResult::Status status) {
   return "unknown";
 }
 
+ProjectedTuningCost projectedTuningCost(const Scenario& scenario, const TuningSettings& settings) {
+  ProjectedTuningCost cost;
+  cost.cases = (settings.include_nominal ? 1 : 0) + static_cast<int>(settings.initial_states.size()) +
+               std::max(0, settings.dispersion.count);
+  cost.evaluations = std::max(0, settings.max_evaluations);
+  cost.full_run_steps = projectedCost(scenario).integrator_steps;
+  const double horizon = settings.evaluation_duration
+                             ? std::min(*settings.evaluation_duration, scenario.simulation.duration)
+                             : scenario.simulation.duration;
+  cost.evaluation_steps = scenario.simulation.duration > 0.0 ? cost.full_run_steps * horizon / scenario.simulation.duration
+                                                             : 0.0;
+  cost.total_steps = cost.cases * (2.0 * cost.full_run_steps + cost.evaluations * cost.evaluation_steps);
+  return cost;
+}
+
 double automaticHorizon(double initial_settling_time, double duration) {
   if (std::isnan(initial_settling_time)) return duration;
   return std::min(duration, 1.25 * initial_settling_time + 1.0);

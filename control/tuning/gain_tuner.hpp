@@ -138,6 +138,24 @@ void checkTuningProblem(const Model& model, const Scenario& scenario, const Tuni
 TuningResult tuneGains(const Model& model, const Scenario& scenario, const TuningSettings& settings,
                        const TuningOptions& options = {});
 
+/// What a tuning run will cost before it starts, in integration steps of
+/// the executor (projectedCost, control/simulation.hpp). A run simulates
+/// every case over the scenario's whole duration twice (the initial gains,
+/// then the tuned gains' verification) and, in the search, every case over
+/// the evaluation horizon once per evaluation. The horizon `auto` is known
+/// only after the initial runs: it is counted as the whole duration (an
+/// upper bound; the search usually runs 1.25 x the initial settling time +
+/// 1 s). search.max_wall_time may stop the search earlier; nothing stops
+/// the full runs.
+struct ProjectedTuningCost {
+  int cases = 0;                      ///< initial conditions per evaluation
+  double evaluations = 0.0;           ///< search.max_evaluations
+  double full_run_steps = 0.0;        ///< one case over the whole duration
+  double evaluation_steps = 0.0;      ///< one case over the evaluation horizon (upper bound)
+  double total_steps = 0.0;           ///< cases x (2 full runs + evaluations x evaluation_steps)
+};
+ProjectedTuningCost projectedTuningCost(const Scenario& scenario, const TuningSettings& settings);
+
 /// The horizon `auto` gives (tuning_settings.hpp) for an initial settling
 /// time (NaN: never) and the scenario duration.
 double automaticHorizon(double initial_settling_time, double duration);

@@ -141,6 +141,38 @@ TEST(Srplan, BadInputExitsTwoAndLeavesNoOutput) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(Srplan, AProjectedCostBeyondTheBudgetIsRefusedWithTheFigureUnlessAllowed) {
+  const std::string out = scratch("long");
+  const std::string target = SRW_DATA_DIR "/targets/capture_reference.yaml";
+  // 1000 s of planning: beyond the 600 s budget (the default is 20 s).
+  const testing::CommandResult budget = runApp("srplan", srplan(target, out, {"--time-budget", "1000"}));
+  EXPECT_EQ(budget.exit_code, 2) << budget.err;
+  EXPECT_NE(budget.err.find("--time-budget: the plan may take 1000 s of wall time"), std::string::npos) << budget.err;
+  EXPECT_NE(budget.err.find("--allow-long-run"), std::string::npos) << budget.err;
+  // A 1e4 s trajectory: its execution check is (1e4 + 3) s / 5 ms = 2e6 steps.
+  const testing::CommandResult duration = runApp("srplan", srplan(target, out, {"--duration", "1e4"}));
+  EXPECT_EQ(duration.exit_code, 2) << duration.err;
+  EXPECT_NE(duration.err.find("--duration: checking the plan by executing it needs at least 2e+06 integration steps"),
+            std::string::npos)
+      << duration.err;
+  EXPECT_FALSE(fs::exists(out));
+  // Beyond the workbench's longest duration, even allowed.
+  const testing::CommandResult absurd =
+      runApp("srplan", srplan(target, out, {"--duration", "1e300", "--allow-long-run"}));
+  EXPECT_EQ(absurd.exit_code, 2) << absurd.err;
+  EXPECT_NE(absurd.err.find("--duration: at most 1e+06 s"), std::string::npos) << absurd.err;
+  EXPECT_FALSE(fs::exists(out));
+  // Allowed, both run (cheaply: this target is out of reach, the goal stage
+  // ends the plan with exit 1 and a report carrying the budget asked for).
+  const std::string unreachable = SRW_TEST_DATA_DIR "/planning/target_unreachable.yaml";
+  const testing::CommandResult allowed = runApp(
+      "srplan", srplan(unreachable, out, {"--time-budget", "1000", "--duration", "1e4", "--allow-long-run"}));
+  EXPECT_EQ(allowed.exit_code, 1) << allowed.err;
+  const nlohmann::json report = readJson(out + "/report.json");
+  EXPECT_EQ(report["status"], "unreachable");
+  EXPECT_EQ(report["time_budget_s"], 1000.0);
+}
+
 // --- executing the plan (needs srexec; srclear for the clearance check)
 
 std::vector<std::string> splitCsv(const std::string& line) {

@@ -226,6 +226,28 @@ TEST_F(SrtuneCli, GainsThatCannotSettleWithinTheDurationEndWithAStatusAndNoGains
   EXPECT_EQ(json::parse(readFile(output / "report.json"))["status"], "not_settled");
 }
 
+TEST_F(SrtuneCli, AProjectedCostBeyondTheBudgetIsRefusedWithTheFigureUnlessAllowed) {
+  // 20000 evaluations of the paper scenario (40 s at 5 ms: 8000 steps, the
+  // whole duration counted for the auto horizon) and its two full runs:
+  // 20002 x 8000 = 1.6e8 steps, beyond srtune's budget of 1e8.
+  const std::string tuning =
+      write("long.yaml", "search: {global: none, local: LN_BOBYQA, max_evaluations: 20000, max_wall_time: 1}\n");
+  expectBadInput({paperWithDuration(40.0), "--tuning", tuning},
+                 "search.max_evaluations: the tuning needs up to 1.6e+08 integration steps (1 case x (2 full runs of "
+                 "8e+03 steps + 20000 evaluations x 8e+03 steps))");
+  expectBadInput({paperWithDuration(40.0), "--tuning", tuning}, "--allow-long-run");
+  // Allowed, the same settings run; the 1 s wall-time budget keeps it cheap.
+  const fs::path output = directory_ / "allowed";
+  const RunResult r =
+      run(kSrtune, {paperWithDuration(40.0), "--tuning", tuning, "--output", output.string(), "--quiet", "--allow-long-run"});
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  ASSERT_TRUE(fs::exists(output / "report.json")) << r.err;
+  const json report = json::parse(readFile(output / "report.json"));
+  EXPECT_EQ(report["settings"]["max_evaluations"], 20000);
+  EXPECT_TRUE(report["budget_limited"].get<bool>());
+  EXPECT_LT(report["search"]["evaluations"].get<int>(), 20000);
+}
+
 TEST_F(SrtuneCli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(run(kSrtune, {kPaper}).exit_code, 2);  // --output missing
   EXPECT_EQ(run(kSrtune, {kPaper, "--output", (directory_ / "o").string(), "--seed", "x"}).exit_code, 2);
