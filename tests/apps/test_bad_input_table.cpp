@@ -291,6 +291,46 @@ std::vector<Case> cases() {
         return std::vector<std::string>{kApps + "/srplan", kData + "/targets/capture_reference.yaml", "--robot", kRobot,
                                         "--start", kState, "--output", "/", "--quiet"};
       }),
+      // Projected costs (refused before any work; --allow-long-run runs them).
+      commandCase("srtune: 20000 evaluations (1.6e8 steps projected)", 2,
+                  "search.max_evaluations: the tuning needs up to 1.6e+08 integration steps",
+                  [](const fs::path& dir, const std::string& out) {
+                    const std::string tuning = variant(dir, "tuning.yaml", kData + "/tuning/paper_quick.yaml",
+                                                       "max_evaluations: 120", "max_evaluations: 20000");
+                    return std::vector<std::string>{kApps + "/srtune", kData + "/scenarios/paper.yaml", "--tuning",
+                                                    tuning, "--output", out, "--quiet"};
+                  }),
+      commandCase("srtune: robust dispersion of 20000 cases", 2, "robust: the tuning needs up to", [](const fs::path& dir,
+                                                                                const std::string& out) {
+        const std::string tuning = variant(dir, "tuning.yaml", kData + "/tuning/paper_lambda_robust.yaml",
+                                           "count: 2", "count: 20000");
+        return std::vector<std::string>{kApps + "/srtune", kData + "/scenarios/paper.yaml", "--tuning", tuning,
+                                        "--output", out, "--quiet"};
+      }),
+      commandCase("srplan --time-budget 1000 (s of planning)", 2, "--time-budget: the plan may take 1000 s",
+                  [](const fs::path&, const std::string& out) {
+                    return std::vector<std::string>{kApps + "/srplan", kData + "/targets/capture_reference.yaml",
+                                                    "--robot", kRobot, "--start", kState, "--output", out, "--quiet",
+                                                    "--time-budget", "1000"};
+                  }),
+      commandCase("srplan --duration 1e4 (2e6 steps of execution check)", 2,
+                  "needs at least 2e+06 integration steps", [](const fs::path&, const std::string& out) {
+                    return std::vector<std::string>{kApps + "/srplan", kData + "/targets/capture_reference.yaml",
+                                                    "--robot", kRobot, "--start", kState, "--output", out, "--quiet",
+                                                    "--duration", "1e4"};
+                  }),
+      commandCase("srplan --duration 1e300 --allow-long-run", 2, "--duration: at most 1e+06 s",
+                  [](const fs::path&, const std::string& out) {
+                    return std::vector<std::string>{kApps + "/srplan", kData + "/targets/capture_reference.yaml",
+                                                    "--robot", kRobot, "--start", kState, "--output", out, "--quiet",
+                                                    "--duration", "1e300", "--allow-long-run"};
+                  }),
+      commandCase("srplan --time-budget 1e9 --allow-long-run", 2, "--time-budget: at most 86400 s",
+                  [](const fs::path&, const std::string& out) {
+                    return std::vector<std::string>{kApps + "/srplan", kData + "/targets/capture_reference.yaml",
+                                                    "--robot", kRobot, "--start", kState, "--output", out, "--quiet",
+                                                    "--time-budget", "1e9", "--allow-long-run"};
+                  }),
       commandCase("srtune budget ends before the first evaluation", 1, "no gains file written",
                   [](const fs::path& dir, const std::string& out) {
                     const std::string tuning = variant(dir, "tuning.yaml", kData + "/tuning/paper_quick.yaml",
