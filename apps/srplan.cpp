@@ -38,14 +38,19 @@ constexpr double kExecutionStepBudget = 1e6;
 // Refuses (exit 2) options whose projected cost is unreasonable, before
 // any work; beyond the hard limits even --allow-long-run does not help.
 void checkProjectedCost(const CapturePlannerOptions& options, bool allow_long_run) {
-  if (!(options.time_budget <= 86400.0))
-    throw std::invalid_argument("--time-budget: at most 86400 s (a day); got " + std::to_string(options.time_budget));
-  if (!(options.duration <= bounds::kMaxDuration))
-    throw std::invalid_argument("--duration: at most 1e+06 s (the workbench's longest duration, core/input_bounds.hpp); "
-                                "got " + std::to_string(options.duration));
+  char problem[400];
+  if (!(options.time_budget <= 86400.0)) {
+    std::snprintf(problem, sizeof problem, "--time-budget: at most 86400 s (a day); got %g s", options.time_budget);
+    throw std::invalid_argument(problem);
+  }
+  if (!(options.duration <= bounds::kMaxDuration)) {
+    std::snprintf(problem, sizeof problem,
+                  "--duration: at most %g s (the workbench's longest duration, core/input_bounds.hpp); got %g s",
+                  bounds::kMaxDuration, options.duration);
+    throw std::invalid_argument(problem);
+  }
   if (allow_long_run) return;
   const ProjectedPlanCost cost = projectedPlanCost(options);
-  char problem[400];
   if (cost.wall_time > kWallTimeBudget) {
     std::snprintf(problem, sizeof problem,
                   "--time-budget: the plan may take %g s of wall time (sampling and optimisation; the asymptotically "
