@@ -57,10 +57,12 @@ class ProgressBar {
 };
 
 // Integration steps a tuning may take without --allow-long-run (projected by
-// projectedTuningCost, an upper bound): minutes of wall time at the
-// ~5e5 steps/s the tuner's runs reach on two threads (no momentum
-// bookkeeping); 8 x the largest file of data/tuning (paper_shaped.yaml on
-// paper.yaml: 1.3e7), 10 x the defaults (1200 evaluations: 9.6e6).
+// projectedTuningCost, an upper bound): the tuner's runs reach ~5e4 steps/s
+// on two threads (control/tuning/README.md: 39 evaluations/s of 1480 steps
+// for paper_shaped.yaml), so up to half an hour, about ten minutes with the
+// auto horizon (a third of the paper's duration); 8 x the largest file of
+// data/tuning (paper_shaped.yaml on paper.yaml: 1.3e7), 10 x the defaults
+// (1200 evaluations: 9.6e6).
 constexpr double kTuningStepBudget = 1e8;
 
 int tune(const std::string& scenario_file, const std::string& tuning_file, const std::string& output_dir,
@@ -87,8 +89,9 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
     char problem[480];
     std::snprintf(problem, sizeof problem,
                   "the tuning needs up to %.3g integration steps (%d case%s x (2 full runs of %.3g steps + %.0f "
-                  "evaluations x %.3g steps)), more than the budget of %.0e, minutes of wall time (search.max_wall_time "
-                  "%g s may stop the search, not the full runs). Give --allow-long-run to run it anyway",
+                  "evaluations x %.3g steps)), more than the budget of %.0e (up to half an hour of wall time; "
+                  "search.max_wall_time %g s may stop the search, not the full runs). Give --allow-long-run to run it "
+                  "anyway",
                   cost.total_steps, cost.cases, cost.cases == 1 ? "" : "s", cost.full_run_steps, cost.evaluations,
                   cost.evaluation_steps, kTuningStepBudget, settings.max_wall_time);
     // Named where the cost comes from: an evaluation limit above the default,
