@@ -136,7 +136,7 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
   StagedDirectory out(output_dir);
   writeFileAtomically(out.file("history.csv"),
                       captureHistoryCsv(before, result, capture_time, n, approach ? 1 : 0));
-  writeFileAtomically(out.file("summary.json"),
+  writeJsonAtomically(out.file("summary.json"),
                       captureSummaryJson(scenario, result, n, approach ? &*approach : nullptr));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
   if (view) {

@@ -205,8 +205,8 @@ std::string captureHistoryCsv(const std::vector<DetumbleSample>& before, const C
   return out.str();
 }
 
-std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds,
-                               const ApproachResult* approach) {
+nlohmann::json captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds,
+                                  const ApproachResult* approach) {
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["status"] = statusName(result.status);
@@ -274,7 +274,7 @@ std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDet
   detumble["real_time_factor"] = result.real_time_factor;
   j["detumble"] = detumble;
   j["welds"] = welds;
-  return j.dump(2) + "\n";
+  return j;
 }
 
 std::string capturePlotScript(const std::string& directory, const std::string& history, int welds) {

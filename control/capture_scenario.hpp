@@ -52,6 +52,7 @@
 /// detumbled). Unknown keys and non-physical values are InputErrors naming
 /// the file and the field.
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -117,9 +118,10 @@ std::string scenarioFormat(const std::string& file_name);
 std::string captureHistoryCsv(const std::vector<DetumbleSample>& before, const CaptureDetumbleResult& result,
                               double capture_time, int welds, int before_phase = 0);
 
-/// summary.json of a capture run (`approach` when the scenario has one).
-std::string captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds,
-                               const ApproachResult* approach = nullptr);
+/// summary.json of a capture run (`approach` when the scenario has one),
+/// written by writeJsonAtomically: a non-finite figure is an error, exit 3.
+nlohmann::json captureSummaryJson(const CaptureScenario& scenario, const CaptureDetumbleResult& result, int welds,
+                                  const ApproachResult* approach = nullptr);
 
 /// A gnuplot script writing the capture run's plots (PNG) into the output
 /// directory from its history.csv.
