@@ -147,7 +147,9 @@ struct RunOptions {
   /// figures and the history's momenta stay NaN). The tuner, which never
   /// reads them, saves a momentum evaluation per control instant.
   bool conservation_checks = true;
-  /// Called at every control instant with the simulated time; keep it cheap.
+  /// Called at every control instant with the simulated time; keep it
+  /// cheap. It may throw to abandon the run (a deadline): the exception
+  /// leaves simulate() as it is.
   std::function<void(double time)> progress;
 };
 

@@ -27,6 +27,7 @@ const char* planStatusName(PlanStatus status) {
     case PlanStatus::OptimizerNotConverged: return "optimizer_not_converged";
     case PlanStatus::ExecutionNotVerified: return "execution_not_verified";
     case PlanStatus::DriftNotReduced: return "drift_not_reduced";
+    case PlanStatus::TimeBudgetExceeded: return "time_budget_exceeded";
   }
   return "?";
 }
@@ -86,7 +87,13 @@ class Planner {
  public:
   Planner(const Model& model, const CaptureTarget& target, const RobotState& start,
           const CapturePlannerOptions& options)
-      : model_(model), target_(target), options_(options), data_(model), base_(model), began_(Clock::now()) {
+      : model_(model),
+        target_(target),
+        options_(options),
+        data_(model),
+        base_(model),
+        began_(Clock::now()),
+        deadline_(options.time_budget) {
     if (start.u.size() != model.nv || start.q.size() != model.nq)
       throw std::invalid_argument("planCapture: the start state does not fit the robot");
     if (start.u.norm() > 1e-12)
@@ -152,7 +159,16 @@ class Planner {
   void progress(const std::string& message) const {
     if (options_.progress) options_.progress(message);
   }
-  double remaining() const { return options_.time_budget - secondsSince(began_); }
+  double remaining() const { return deadline_.remaining(); }
+  // Ends the plan when the deadline has passed; false then.
+  bool withinBudget(CapturePlan& plan, const std::string& stage) {
+    if (!deadline_.expired()) return true;
+    plan.status = PlanStatus::TimeBudgetExceeded;
+    plan.trajectory.reset();
+    plan.fallback = false;
+    plan.message = "the time budget (" + std::to_string(options_.time_budget) + " s) ran out in " + stage;
+    return false;
+  }
   // The final trajectory is verified at the margin itself: at or above it at
   // every sample, and (the continuous check's guarantee) at or above it less
   // the resolution between samples. Goals and sampled paths are checked at
@@ -237,6 +253,7 @@ class Planner {
     problem.pregrasp.assign(arms, std::nullopt);
     for (const ArmGoal& goal : goals_) problem.pregrasp[goal.arm] = goal.X_IPre;
     problem.margin = planning_margin_;
+    problem.deadline = deadline_;
 
     // One arm's set does not depend on another's: in parallel, each with its
     // own checkers; the result is the same for any number of threads.
@@ -252,6 +269,10 @@ class Planner {
     });
     for (int a = 0; a < arms; ++a) sets[a].arm = a;
     plan.grasp_sets = sets;
+    if (!withinBudget(plan, "the goal stage (grasp sets)")) {
+      plan.times.goals = secondsSince(t0);
+      return false;
+    }
 
     for (int a : with_handle) {
       const ArmGraspSet& set = sets[a];
@@ -286,6 +307,10 @@ class Planner {
 
     const std::vector<GraspCombination> combinations =
         bestCombinations(problem, sets, grasp_checker, full_checker, options_.combinations);
+    if (!withinBudget(plan, "the goal stage (combinations)")) {
+      plan.times.goals = secondsSince(t0);
+      return false;
+    }
     std::string last_problem;
     if (combinations.empty()) {
       GraspCombination best;
@@ -295,6 +320,10 @@ class Planner {
                      grasp_checker.closestPair(combinationJoints(problem, sets, best), -1) + ")";
     }
     for (const GraspCombination& combination : combinations) {
+      if (!withinBudget(plan, "the goal stage (approaches)")) {
+        plan.times.goals = secondsSince(t0);
+        return false;
+      }
       // The sets placed the base with the other arms at their start; every
       // arm at once moves it by a few centimetres more.
       const IkResult combined =
@@ -362,10 +391,11 @@ class Planner {
   bool sample(CapturePlan& plan) {
     progress("sampling-based path to the pre-grasp (OMPL)");
     CollisionChecker checker(*full_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
+    if (!withinBudget(plan, "the sampling stage")) return false;
     SamplingPlannerOptions sampling;
     sampling.planner = options_.planner;
     sampling.seed = options_.seed;
-    sampling.time_budget = std::max(0.05, 0.5 * remaining());
+    sampling.time_budget = 0.5 * remaining();
     plan.sampling = planJointPath(checker, bounds_, start_, plan.pregrasp_joints, sampling);
     plan.times.sampling = plan.sampling.planning_time + plan.sampling.simplification_time;
     if (!plan.sampling.solved) {
@@ -447,60 +477,100 @@ class Planner {
     settings.control_points = n;
     settings.approach_intervals = approach_intervals;
     settings.subsamples = options_.subsamples;
+    settings.threads = threadCount(options_.threads);
     // Grid points are ~T/N apart: a small allowance keeps the clearance at
     // the margin between them too (the verification checks it continuously).
-    double nlp_margin = planning_margin_ + 0.005;
-    const PhasedPolyline reference(plan.sampled_path, plan.approach_path, t_pre, T);
+    const double nlp_margin = planning_margin_ + 0.005;
 
+    // Warm starts, in a fixed order, until one gives a verified plan: the
+    // sampled path; joint-space straight to the pre-grasp where that is
+    // clear; a second sampled path (another seed, derived from this one).
+    // Each is solved once and, when its result is feasible but falls short
+    // of the margin in the continuous or executed check, once more from its
+    // result (twice at most) with clearance rows added at the instants where
+    // the checked motion came closest (between the grid points, where the
+    // NLP did not look); an executed motion that strays from the plan
+    // raises the margin by how far it came inside (at most 3 cm).
+    std::vector<std::vector<VecX>> transfers{plan.sampled_path};
+    {
+      CollisionChecker checker(*full_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
+      if (checker.isMotionValid(start_, plan.pregrasp_joints)) transfers.push_back({start_, plan.pregrasp_joints});
+    }
     std::unique_ptr<JointPath> result;
-    for (int run = 0; run < 2 && remaining() > 0.0; ++run) {
-      settings.margin = nlp_margin;
-      TrajectoryProblem problem(data, settings);
-      const VecX x0 = run == 0 ? problem.initialGuess(reference) : last_x_;
-      problem.normaliseCosts(x0);
-      problem.relaxClearanceBounds(x0, verificationMargin());
-      OptimizerOptions optimizer = options_.optimizer;
-      optimizer.max_time = std::min(optimizer.max_time, std::max(0.1, remaining()));
-      plan.optimizer = optimize(problem, problem.variableLower(), problem.variableUpper(), problem.constraintLower(),
-                                problem.constraintUpper(), x0, optimizer);
-      ++plan.optimizer_runs;
-      last_x_ = plan.optimizer.x;
-      // A feasible last iterate is a valid trajectory even when Ipopt stopped
-      // at its limits before certifying optimality (reported as such).
-      if (!plan.optimizer.feasible) break;
-      const CubicBSplinePath spline = problem.path(plan.optimizer.x);
-      double factor = 1.0;
-      std::unique_ptr<JointPath> scaled = withinLimits(spline, options_.base_mode, factor);
-      progress("verification (continuous clearance check)");
-      const auto t_verify = Clock::now();
-      TrajectorySamples samples =
-          sampleTrajectory(model_, *scaled, options_.base_mode, placement_.R_IB, placement_.c_I);
-      ClearanceFigures clearance = trajectoryClearanceFigures(*full_, *grasp_, samples, t_pre * factor,
-                                                              verificationMargin(), options_.resolution);
-      plan.times.verification += secondsSince(t_verify);
-      double shortfall = verificationMargin() - clearance.overall_minimum;
-      if (clearance.clear) {
-        plan.time_scale = factor;
-        plan.pregrasp_time = t_pre * factor;
-        plan.plan_samples = std::move(samples);
-        plan.plan_clearance = std::move(clearance);
-        progress("verification (the executed motion, full plant)");
-        const auto t_execute = Clock::now();
-        verifyExecution(plan);
-        plan.times.verification += secondsSince(t_execute);
-        executed_ = std::move(scaled);
-        if (plan.execution.verified) {
-          result = std::move(executed_);
+    for (std::size_t start_index = 0; !result && remaining() > 0.0; ++start_index) {
+      if (start_index == transfers.size()) {
+        if (transfers.size() >= 3) break;
+        std::vector<VecX> other;
+        if (!resample(plan, other)) break;
+        transfers.push_back(std::move(other));
+      }
+      const PhasedPolyline reference(transfers[start_index], plan.approach_path, t_pre, T);
+      double margin = nlp_margin;
+      settings.extra_clearance_times.clear();
+      for (int run = 0; run < 3 && remaining() > 0.0; ++run) {
+        settings.margin = margin;
+        TrajectoryProblem problem(data, settings);
+        VecX x0;
+        if (run == 0) {
+          x0 = problem.initialGuess(reference);
+        } else {
+          x0 = last_x_;
+        }
+        problem.normaliseCosts(x0);
+        // Half the resolution above what the verification needs: a posture
+        // at the relaxed bound keeps some room for the motion between samples.
+        problem.relaxClearanceBounds(x0, verificationMargin() + 0.5 * options_.resolution);
+        OptimizerOptions optimizer = options_.optimizer;
+        optimizer.deadline = deadline_;
+        plan.optimizer = optimize(problem, problem.variableLower(), problem.variableUpper(),
+                                  problem.constraintLower(), problem.constraintUpper(), x0, optimizer);
+        ++plan.optimizer_runs;
+        plan.warm_start = static_cast<int>(start_index);
+        last_x_ = plan.optimizer.x;
+        // A feasible last iterate is a valid trajectory even when Ipopt
+        // stopped at its limits before certifying optimality (reported).
+        if (!plan.optimizer.feasible) {
+          plan.message = "warm start " + std::to_string(start_index) + ": Ipopt " + plan.optimizer.status +
+                         " without a feasible point";
           break;
         }
-        shortfall = verificationMargin() - plan.execution.clearance.overall_minimum;
-        plan.message = "execution check failed (" + plan.execution.problem + ")";
-      } else {
-        plan.message = "clearance re-check failed (" + clearance.violation + ")";
+        const CubicBSplinePath spline = problem.path(plan.optimizer.x);
+        double factor = 1.0;
+        std::unique_ptr<JointPath> scaled = withinLimits(spline, options_.base_mode, factor);
+        progress("verification (continuous clearance check)");
+        const auto t_verify = Clock::now();
+        TrajectorySamples samples =
+            sampleTrajectory(model_, *scaled, options_.base_mode, placement_.R_IB, placement_.c_I);
+        ClearanceFigures clearance = trajectoryClearanceFigures(*full_, *grasp_, samples, t_pre * factor,
+                                                                verificationMargin(), options_.resolution);
+        plan.times.verification += secondsSince(t_verify);
+        if (clearance.clear) {
+          plan.time_scale = factor;
+          plan.pregrasp_time = t_pre * factor;
+          plan.plan_samples = std::move(samples);
+          plan.plan_clearance = std::move(clearance);
+          progress("verification (the executed motion, full plant)");
+          const auto t_execute = Clock::now();
+          const bool checked = verifyExecution(plan);
+          plan.times.verification += secondsSince(t_execute);
+          if (!checked) break;  // the deadline passed inside the check
+          executed_ = std::move(scaled);
+          if (plan.execution.verified) {
+            result = std::move(executed_);
+            break;
+          }
+          const double shortfall = verificationMargin() - plan.execution.clearance.overall_minimum;
+          if (shortfall > 0.0) margin += std::min(shortfall, 0.03) + 0.002;
+          addClosestInstants(plan.execution.executed.time, plan.execution.clearance.per_sample, factor, T,
+                             settings.extra_clearance_times);
+          plan.message = "execution check failed (" + plan.execution.problem + ")";
+        } else {
+          addClosestInstants(samples.time, clearance.per_sample, factor, T, settings.extra_clearance_times);
+          plan.message = "clearance re-check failed (" + clearance.violation + ")";
+        }
+        plan.message += "; optimised again with margin " + std::to_string(margin) + " m and clearance rows at " +
+                        std::to_string(settings.extra_clearance_times.size()) + " more instants";
       }
-      // Raise the margin by the shortfall and try once more from here.
-      nlp_margin += std::max(shortfall, 0.0) + 0.005;
-      plan.message += "; optimised again with margin " + std::to_string(nlp_margin) + " m";
     }
     plan.times.optimization = secondsSince(t0) - plan.times.verification;
 
@@ -508,6 +578,8 @@ class Planner {
       plan.trajectory = std::move(result);
       plan.status = PlanStatus::Success;
       plan.message.clear();
+    } else if (!withinBudget(plan, "the optimisation and verification (" + plan.message + ")")) {
+      return;
     } else if (executed_) {
       // Planned and clear as planned, but the executor does not do it: the
       // trajectory goes out for inspection, flagged.
@@ -542,6 +614,7 @@ class Planner {
       plan.execution_scenario = executionScenario(model_, options_.robot_file, start, planTrajectory(model_, plan),
                                                   torque_limit_, options_.base_torque_limit, options_.execution);
     }
+    if (!withinBudget(plan, "the figures of the plan")) return;
     figures(plan);
     if (plan.status == PlanStatus::Success && options_.base_mode == BaseMode::Free &&
         plan.plan_figures.final_drift > std::max(options_.drift_reduction * plan.straight_figures.final_drift,
@@ -554,8 +627,9 @@ class Planner {
   }
 
   // Runs the trajectory through the executor it is handed to and checks the
-  // executed motion (execution_check.hpp).
-  void verifyExecution(CapturePlan& plan) {
+  // executed motion (execution_check.hpp); false when the deadline passed
+  // inside the run.
+  bool verifyExecution(CapturePlan& plan) {
     RobotState start;
     start.q = start_q_;
     start.u = VecX::Zero(model_.nv);
@@ -563,8 +637,56 @@ class Planner {
                                                 torque_limit_, options_.base_torque_limit, options_.execution);
     std::vector<GraspGoal> goals;
     for (const ArmGoal& g : goals_) goals.push_back({g.arm, g.X_IG});
-    plan.execution = checkExecution(model_, plan.execution_scenario, *full_, *grasp_, plan.pregrasp_time,
-                                    verificationMargin(), options_.resolution, goals, options_.execution);
+    ExecutionOptions execution = options_.execution;
+    execution.deadline = deadline_;
+    try {
+      plan.execution = checkExecution(model_, plan.execution_scenario, *full_, *grasp_, plan.pregrasp_time,
+                                      verificationMargin(), options_.resolution, goals, execution);
+    } catch (const DeadlineExpired&) {
+      plan.message = "the execution check was cut short";
+      return false;
+    }
+    return true;
+  }
+
+  // The instants (in the unscaled trajectory's time) where a checked motion
+  // came closer than the verification margin plus one resolution: the local
+  // minima of its per-sample clearance, at most 8 more per call, none
+  // within 1 % of the duration of one already there.
+  void addClosestInstants(const std::vector<double>& time, const std::vector<double>& per_sample, double factor,
+                          double duration, std::vector<double>& instants) const {
+    const double threshold = verificationMargin() + options_.resolution;
+    std::vector<std::pair<double, double>> minima;  // (clearance, time)
+    for (std::size_t k = 1; k + 1 < per_sample.size() && k < time.size(); ++k)
+      if (per_sample[k] < threshold && per_sample[k] <= per_sample[k - 1] && per_sample[k] <= per_sample[k + 1])
+        minima.emplace_back(per_sample[k], time[k] / factor);
+    std::sort(minima.begin(), minima.end());
+    int added = 0;
+    for (const auto& [distance, t] : minima) {
+      if (added == 8) break;
+      if (!(t > 0.0 && t < duration)) continue;
+      bool near = false;
+      for (double existing : instants) near = near || std::abs(existing - t) < 0.01 * duration;
+      if (near) continue;
+      instants.push_back(t);
+      ++added;
+    }
+  }
+
+  // Another path to the pre-grasp: the sampling stage again with a seed
+  // derived from the plan's (so the plan still depends on its seed alone).
+  bool resample(CapturePlan& plan, std::vector<VecX>& path) {
+    if (remaining() <= 0.0) return false;
+    CollisionChecker checker(*full_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
+    SamplingPlannerOptions sampling;
+    sampling.planner = options_.planner;
+    sampling.seed = options_.seed * 2654435761u + 1u;
+    sampling.time_budget = 0.25 * remaining();
+    const SamplingPlanResult other = planJointPath(checker, bounds_, start_, plan.pregrasp_joints, sampling);
+    plan.times.sampling += other.planning_time + other.simplification_time;
+    if (!other.solved) return false;
+    path = other.waypoints;
+    return true;
   }
 
   void figures(CapturePlan& plan) {
@@ -594,6 +716,7 @@ class Planner {
   Data data_;
   BaseMotionData base_;
   Clock::time_point began_;
+  Deadline deadline_;  // the whole call's: every stage polls it
   JointBounds bounds_;
   VecX rate_limit_, acceleration_limit_, torque_limit_;
   VecX start_q_, start_;

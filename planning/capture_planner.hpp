@@ -60,6 +60,7 @@ enum class PlanStatus {
   OptimizerNotConverged,   ///< Ipopt failed: the trajectory is the sampled path, time-parameterised (base held)
   ExecutionNotVerified,    ///< planned, but the executed motion is not clear or does not end at the grasp
   DriftNotReduced,         ///< free base: verified, but the drift is not 20x below straight interpolation's
+  TimeBudgetExceeded,      ///< the time budget ran out before a verified plan (the message names the stage)
 };
 /// "success", "unreachable", "target_overlaps_robot", ...
 const char* planStatusName(PlanStatus status);
@@ -68,9 +69,12 @@ struct CapturePlannerOptions {
   BaseMode base_mode = BaseMode::Free;
   double margin = 0.02;          ///< required clearance [m]
   double resolution = 1e-3;      ///< of the continuous checks [m]
-  /// [s] shared by the sampling and optimisation stages (the sampling stage
-  /// gets at least 0.05 s; the goal stage, verification and figures are not
-  /// counted): not a hard bound on the whole call.
+  /// [s] wall time of the whole call, a hard bound: every stage polls one
+  /// deadline (the goal search between solves, OMPL through its termination
+  /// condition with half of what is left, Ipopt at every iteration, the
+  /// execution check at every control instant) and the call returns
+  /// TimeBudgetExceeded, or NoPathWithinBudget from the sampling stage,
+  /// within a few milliseconds of it.
   double time_budget = 20.0;
   unsigned int seed = 1;
   SamplingPlanner planner = SamplingPlanner::RRTConnect;
@@ -142,6 +146,9 @@ struct CapturePlan {
   SamplingPlanResult sampling;
   OptimizerResult optimizer;
   int optimizer_runs = 0;
+  /// The warm start the result came from: 0 the sampled path, 1 straight to
+  /// the pre-grasp (when clear), 2 a second sampled path; -1 none ran.
+  int warm_start = -1;
 
   // Figures (when a trajectory exists): of the plan, of the sampled path
   // alone (time-parameterised rest-to-rest) and of straight joint-space

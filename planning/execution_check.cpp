@@ -51,6 +51,10 @@ ExecutionCheck checkExecution(const Model& model, const Scenario& scenario, cons
   RunOptions run;
   run.record_history = true;
   run.conservation_checks = false;
+  const Deadline deadline = options.deadline;
+  run.progress = [deadline](double) {
+    if (deadline.expired()) throw DeadlineExpired("the execution check");
+  };
   const SimulationResult result = simulate(model, scenario, run);
   check.status = statusName(result.status);
   check.wall_time = result.wall_time;

@@ -22,6 +22,7 @@
 
 #include "collision/collision_model.hpp"
 #include "control/simulation.hpp"
+#include "core/deadline.hpp"
 #include "core/joint_trajectory.hpp"
 #include "planning/trajectory_figures.hpp"
 
@@ -37,6 +38,9 @@ struct ExecutionOptions {
   double output_interval = 0.01;  ///< recorded instants checked by the motion check [s]
   double position_tolerance = 1e-3;                          ///< grasp: tool point [m]
   double angle_tolerance = 0.1 * 3.14159265358979323846 / 180.0;  ///< grasp: tool frame [rad]
+  /// checkExecution throws DeadlineExpired at the first control instant
+  /// after it (a caller with a time budget turns that into a status).
+  Deadline deadline;
 };
 
 /// The scenario that tracks `trajectory` from `start` (its reference is the

@@ -316,6 +316,10 @@ ArmGraspSet enumerateGraspSet(const GraspProblem& problem, int arm, Configuratio
   // neighbours' solutions and the fixed seeds).
   std::vector<VecX> seeds_found, previous;
   for (const VecX& value : grid) {
+    if (problem.deadline.expired()) {
+      set.timed_out = true;
+      return set;
+    }
     // Seven joints: the branches are traced below, the grid only has to
     // meet each; more joints: the grid is the enumeration, so each value
     // also starts from its neighbour's solutions.
@@ -357,6 +361,10 @@ ArmGraspSet enumerateGraspSet(const GraspProblem& problem, int arm, Configuratio
       return false;
     };
     for (const VecX& seed : seeds_found) {
+      if (problem.deadline.expired()) {
+        set.timed_out = true;
+        return set;
+      }
       if (traced(seed)) continue;
       std::vector<VecX> curve{seed};
       bool closed = false;
@@ -402,6 +410,10 @@ ArmGraspSet enumerateGraspSet(const GraspProblem& problem, int arm, Configuratio
     std::vector<VecX> attaining;
     for (const VecX& value : grid)
       for (VecX joints : fixed_seeds) {
+        if (problem.deadline.expired()) {
+          set.timed_out = true;
+          return set;
+        }
         joints.head(free) = value;
         const Vec6 e = solver.solve(goal, joints, all, ArmSolver::Task::Position);
         least = std::min(least, e.head<3>().norm());
@@ -424,6 +436,10 @@ ArmGraspSet enumerateGraspSet(const GraspProblem& problem, int arm, Configuratio
   Data data(model);
   double best_rejected = -std::numeric_limits<double>::infinity();
   for (const VecX& joints_arm : solutions) {
+    if (problem.deadline.expired()) {
+      set.timed_out = true;
+      break;
+    }
     VecX joints = problem.start_joints;
     joints.segment(a.first_joint, n) = joints_arm;
     GraspPosture posture;
@@ -550,6 +566,7 @@ std::vector<GraspCombination> bestCombinations(const GraspProblem& problem, cons
       return;
     }
     for (int k = 0; k < choices[depth]; ++k) {
+      if (problem.deadline.expired()) return;
       const double bound = partial + score(depth, k) + best_remaining[depth + 1];
       // Postures are sorted by score: no later one can do better.
       if (static_cast<int>(kept.size()) == count && bound <= kept.top().score) break;

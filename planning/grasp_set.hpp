@@ -60,6 +60,7 @@
 #include <string>
 #include <vector>
 
+#include "core/deadline.hpp"
 #include "planning/configuration_checker.hpp"
 #include "planning/inverse_kinematics.hpp"
 
@@ -116,6 +117,9 @@ struct ArmGraspSet {
   /// When solutions > 0 but none is kept: why the best-scored one was not
   /// (the closest pair and its distance, or the pre-grasp's problem).
   std::string rejection;
+  /// The problem's deadline passed before the set was complete (what it
+  /// holds then is a part of the set, and its reach is not established).
+  bool timed_out = false;
 };
 
 /// What the goal stage knows of the robot and the target.
@@ -128,6 +132,8 @@ struct GraspProblem {
   /// tool in I, or none for an arm without a handle (it keeps its start).
   std::vector<std::optional<Eigen::Isometry3d>> grasp, pregrasp;
   double margin = 0.0;         ///< [m]
+  /// Polled between solves: enumeration and combination stop when it passes.
+  Deadline deadline;
 };
 
 /// Enumerates arm `arm`'s grasp set. `grasp_checker` lets the tools touch the

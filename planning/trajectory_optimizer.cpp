@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <mutex>
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
@@ -36,8 +38,14 @@ const char* statusName(Ipopt::ApplicationReturnStatus status) {
 class Adapter : public Ipopt::TNLP {
  public:
   Adapter(DifferentiableProblem& problem, const VecX& x_lower, const VecX& x_upper, const VecX& g_lower,
-          const VecX& g_upper, const VecX& x0)
-      : problem_(problem), x_lower_(x_lower), x_upper_(x_upper), g_lower_(g_lower), g_upper_(g_upper), x0_(x0) {
+          const VecX& g_upper, const VecX& x0, const Deadline& deadline)
+      : problem_(problem),
+        x_lower_(x_lower),
+        x_upper_(x_upper),
+        g_lower_(g_lower),
+        g_upper_(g_upper),
+        x0_(x0),
+        deadline_(deadline) {
     for (const auto& columns : problem.rowColumns()) nonzeros_ += static_cast<Index>(columns.size());
   }
 
@@ -115,11 +123,14 @@ class Adapter : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number, Number,
                              Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
-    return true;
+    return !deadline_.expired();
   }
 
   VecX final_x_;
   double final_cost_ = 0.0;
+  VecX best_feasible_x_;
+  double best_feasible_cost_ = std::numeric_limits<double>::infinity();
+  double feasibility_tolerance_ = 0.0;
   int iterations_ = 0;
   int evaluations_ = 0, derivative_evaluations_ = 0;
 
@@ -139,20 +150,39 @@ class Adapter : public Ipopt::TNLP {
     }
     problem_.evaluate(value_x_, value_, false);
     ++evaluations_;
+    remember(value_x_, value_);
   }
   void derivatives(Index n, const Number* x) {
     if (same(derivative_x_, n, x)) return;
     derivative_x_ = Eigen::Map<const VecX>(x, n);
     problem_.evaluate(derivative_x_, derivative_, true);
     ++derivative_evaluations_;
+    remember(derivative_x_, derivative_);
+  }
+  // The cheapest feasible point evaluated so far. With the clearance a
+  // minimum over pairs (its gradient jumps when the closest pair changes)
+  // Ipopt can pass through feasible iterates and end at its iteration limit
+  // on an infeasible one; the point it passed is still a valid trajectory.
+  void remember(const VecX& x, const ProblemEvaluation& e) {
+    if (!std::isfinite(e.cost) || !(e.cost < best_feasible_cost_)) return;
+    if (maxViolation(x, x_lower_, x_upper_, e.g, g_lower_, g_upper_) > feasibility_tolerance_) return;
+    best_feasible_x_ = x;
+    best_feasible_cost_ = e.cost;
   }
 
   DifferentiableProblem& problem_;
   VecX x_lower_, x_upper_, g_lower_, g_upper_, x0_;
+  Deadline deadline_;
   Index nonzeros_ = 0;
   VecX value_x_, derivative_x_;
   ProblemEvaluation value_, derivative_;
 };
+
+// MUMPS keeps state in Fortran module variables: one solve at a time.
+std::mutex& ipoptMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 }  // namespace
 
@@ -166,8 +196,10 @@ double maxViolation(const VecX& x, const VecX& x_lower, const VecX& x_upper, con
 
 OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, const VecX& x_upper,
                          const VecX& g_lower, const VecX& g_upper, const VecX& x0, const OptimizerOptions& options) {
+  const std::lock_guard<std::mutex> one_solve_at_a_time(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
-  Ipopt::SmartPtr<Adapter> adapter = new Adapter(problem, x_lower, x_upper, g_lower, g_upper, x0);
+  Ipopt::SmartPtr<Adapter> adapter = new Adapter(problem, x_lower, x_upper, g_lower, g_upper, x0, options.deadline);
+  adapter->feasibility_tolerance_ = 100.0 * options.constraint_tolerance;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetStringValue("linear_solver", "mumps");
@@ -182,7 +214,7 @@ OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, co
   app->Options()->SetNumericValue("acceptable_obj_change_tol", options.acceptable_objective_change);
   app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
   app->Options()->SetNumericValue("acceptable_constr_viol_tol", 10.0 * options.constraint_tolerance);
-  app->Options()->SetNumericValue("max_cpu_time", std::max(options.max_time, 0.01));
+  app->Options()->SetNumericValue("max_cpu_time", std::max(std::min(options.max_time, options.deadline.remaining()), 0.01));
   OptimizerResult result;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.status = "Ipopt initialisation failed";
@@ -200,6 +232,15 @@ OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, co
   result.cost = e.cost;
   result.max_violation = maxViolation(result.x, x_lower, x_upper, e.g, g_lower, g_upper);
   result.feasible = result.max_violation <= 100.0 * options.constraint_tolerance && std::isfinite(result.cost);
+  if (!result.feasible && adapter->best_feasible_x_.size() == x0.size()) {
+    result.x = adapter->best_feasible_x_;
+    problem.evaluate(result.x, e, false);
+    result.cost = e.cost;
+    result.max_violation = maxViolation(result.x, x_lower, x_upper, e.g, g_lower, g_upper);
+    result.feasible = true;
+    result.best_feasible_kept = true;
+    result.status += " (the best feasible point it passed kept)";
+  }
   result.converged =
       (status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level) && result.feasible;
   result.time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

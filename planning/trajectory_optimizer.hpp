@@ -3,8 +3,16 @@
 /// Solves a DifferentiableProblem (the trajectory problem) with Ipopt
 /// (interior point, MUMPS, limited-memory quasi-Newton Hessian). The adapter
 /// evaluates values and derivatives once per iterate (cached on x).
+///
+/// Threads. MUMPS, Ipopt's linear solver in Debian, is not thread-safe
+/// (coin-or/Ipopt#733): solves from several threads of one process are
+/// serialised here by one process-wide mutex, so a caller may run optimize()
+/// anywhere, but only one solve runs at a time. Parallel work belongs in the
+/// problem's evaluation (TrajectoryProblemSettings::threads) or in separate
+/// processes.
 #include <string>
 
+#include "core/deadline.hpp"
 #include "planning/trajectory_problem.hpp"
 
 namespace srw {
@@ -23,7 +31,10 @@ struct OptimizerOptions {
   double acceptable_objective_change = 1e-3;
   int quasi_newton_history = 6;        ///< limited_memory_max_history
   double constraint_tolerance = 1e-7;  ///< constr_viol_tol (and 10x for acceptable)
-  double max_time = 10.0;              ///< [s] CPU time
+  double max_time = 10.0;              ///< [s] Ipopt's CPU time limit
+  /// Wall-clock bound: Ipopt is stopped at the first iteration after it
+  /// (status "user requested stop"; the last iterate is kept).
+  Deadline deadline;
   int print_level = 0;                 ///< Ipopt's print_level (0: silent)
 };
 
@@ -33,6 +44,9 @@ struct OptimizerResult {
   /// constraint tolerance): usable even when Ipopt stopped at its iteration
   /// or time limit before certifying optimality.
   bool feasible = false;
+  /// Ipopt's last iterate was infeasible, and x is the cheapest feasible
+  /// point it evaluated on the way (feasible is then true).
+  bool best_feasible_kept = false;
   std::string status;          ///< Ipopt's return status in words
   int iterations = 0;
   double time = 0.0;           ///< [s] wall time

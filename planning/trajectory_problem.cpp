@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/kinematics.hpp"
+#include "core/parallel.hpp"
 #include "core/rotation.hpp"
 #include "planning/so3.hpp"
 
@@ -14,16 +15,29 @@ namespace srw {
 
 const char* baseModeName(BaseMode mode) { return mode == BaseMode::Free ? "free" : "held"; }
 
+// What one evaluation writes: the samples (shared, filled before the
+// parallel loops) and one kinematics / collision / base-motion workspace per
+// thread (the grid points are independent given the samples).
 struct TrajectoryProblem::Workspace {
-  Workspace(const Model& model, const CollisionModel& cm) : kinematics(model), collision(cm), base(model) {}
-  Data kinematics;
-  CollisionData collision;
-  BaseMotionData base;
-  std::vector<BSplineWeights> grid_weights, mid_weights;
+  struct Worker {
+    Worker(const Model& model, const CollisionModel& cm) : kinematics(model), collision(cm), base(model) {}
+    Data kinematics;
+    CollisionData collision;
+    BaseMotionData base;
+  };
+  Workspace(const Model& model, const CollisionModel& cm, int threads) {
+    for (int t = 0; t < threads; ++t) workers.push_back(std::make_unique<Worker>(model, cm));
+  }
+  std::vector<std::unique_ptr<Worker>> workers;
+  std::vector<BSplineWeights> grid_weights, mid_weights, extra_weights;
   std::vector<VecX> q, qd, qdd;  // grid
   std::vector<VecX> qm, qdm;     // midpoints
   std::vector<Vec3> w;           // free-base angular velocity at midpoints
   std::vector<Vec3> phi;         // drift at grid points (phi_0 = 0)
+  // Per midpoint (free) or grid point (held): the base-cost gradient with
+  // respect to that sample's q and q_dot, summed in order afterwards so
+  // the result does not depend on the thread count.
+  std::vector<Eigen::RowVectorXd> cost_dq, cost_dqd;
 };
 
 namespace {
@@ -50,7 +64,8 @@ TrajectoryProblem::TrajectoryProblem(TrajectoryProblemData data, TrajectoryProbl
   first_phi_ = (n_ - 5) * nj_;
   nx_ = first_phi_ + (settings_.base_mode == BaseMode::Free ? 3 * grid_ : 0);
   pre_index_ = settings_.subsamples * (n_ - 3 - settings_.approach_intervals);
-  work_ = std::make_unique<Workspace>(model, *data_.collision);
+  if (settings_.threads < 1) throw std::invalid_argument("TrajectoryProblem: threads >= 1 is required");
+  work_ = std::make_unique<Workspace>(model, *data_.collision, settings_.threads);
 
   // Categories that have pairs (in the full model). Base-world pairs (the
   // base cylinder and the target box) are left to the verification: their
@@ -81,6 +96,11 @@ TrajectoryProblem::TrajectoryProblem(TrajectoryProblemData data, TrajectoryProbl
     work_->grid_weights.push_back(CubicBSplinePath::weightsOf(settings_.duration, n_, j == grid_ ? settings_.duration : j * dt));
   for (int j = 0; j < grid_; ++j)
     work_->mid_weights.push_back(CubicBSplinePath::weightsOf(settings_.duration, n_, (j + 0.5) * dt));
+  for (double t : settings_.extra_clearance_times) {
+    if (!(t > 0.0 && t < settings_.duration))
+      throw std::invalid_argument("TrajectoryProblem: extra clearance times must be inside (0, duration)");
+    work_->extra_weights.push_back(CubicBSplinePath::weightsOf(settings_.duration, n_, t));
+  }
 
   buildStructure();
   cost_scale_ = VecX::Ones(static_cast<int>(std::count_if(terms_.begin(), terms_.end(), [](const Term& t) { return t.cost; })));
@@ -131,6 +151,9 @@ void TrajectoryProblem::buildStructure() {
   first_rate_ = row;
   rows_rate_ = (n_ - 5) * nj_;
   row += rows_rate_;
+  first_extra_ = row;
+  rows_extra_ = static_cast<int>(settings_.extra_clearance_times.size() * categories_.size());
+  row += rows_extra_;
   ng_ = row;
   if (rows_drift_ > 0) terms_.push_back({"drift_defects", false, first_drift_, rows_drift_});
   terms_.push_back({"clearance", false, first_clearance_, rows_clearance_});
@@ -138,6 +161,7 @@ void TrajectoryProblem::buildStructure() {
   if (rows_pre_ > 0) terms_.push_back({"pregrasp", false, first_pre_, rows_pre_});
   if (rows_approach_ > 0) terms_.push_back({"approach", false, first_approach_, rows_approach_});
   terms_.push_back({"rate_limits", false, first_rate_, rows_rate_});
+  if (rows_extra_ > 0) terms_.push_back({"clearance_refined", false, first_extra_, rows_extra_});
 
   // Structure: a sample's rows depend on its four control points and, for
   // base-pose dependent rows of a free base, on the drift at that sample.
@@ -166,6 +190,14 @@ void TrajectoryProblem::buildStructure() {
       row_columns_[first_clearance_ + (j - 1) * categories_.size() + c] =
           localColumns(work_->grid_weights[j], free_base && base_dependent ? std::vector<int>{j} : std::vector<int>{});
     }
+  for (std::size_t e = 0; e < settings_.extra_clearance_times.size(); ++e) {
+    const int j = extraInterval(static_cast<int>(e));
+    for (std::size_t c = 0; c < categories_.size(); ++c) {
+      const bool base_dependent = categories_[c] == PairCategory::ArmWorld || categories_[c] == PairCategory::BaseWorld;
+      row_columns_[first_extra_ + e * categories_.size() + c] = localColumns(
+          work_->extra_weights[e], free_base && base_dependent ? std::vector<int>{j, j + 1} : std::vector<int>{});
+    }
+  }
   const std::vector<int> none;
   auto toolColumns = [&](int j) { return localColumns(work_->grid_weights[j], free_base ? std::vector<int>{j} : none); };
   for (int r = 0; r < rows_grasp_; ++r) row_columns_[first_grasp_ + r] = toolColumns(grid_);
@@ -193,6 +225,8 @@ void TrajectoryProblem::buildStructure() {
   g_upper_.setZero(ng_);
   g_lower_.segment(first_clearance_, rows_clearance_).setConstant(settings_.margin);
   g_upper_.segment(first_clearance_, rows_clearance_).setConstant(inf);
+  g_lower_.segment(first_extra_, rows_extra_).setConstant(settings_.margin);
+  g_upper_.segment(first_extra_, rows_extra_).setConstant(inf);
   for (int r = 0; r < rows_approach_; ++r) {
     const bool lateral = (r % 5) < 2;
     const double tol = lateral ? settings_.approach_tolerance : settings_.approach_angle_tolerance;
@@ -214,6 +248,11 @@ double TrajectoryProblem::termWeight(const std::string& name) const {
   if (name == "base_rate") return settings_.weight_base_rate;
   if (name == "base_torque") return settings_.weight_base_torque;
   return 1.0;
+}
+
+int TrajectoryProblem::extraInterval(int e) const {
+  const double dt = settings_.duration / grid_;
+  return std::clamp(static_cast<int>(std::floor(settings_.extra_clearance_times[e] / dt)), 0, grid_ - 1);
 }
 
 double TrajectoryProblem::rateCoefficient(int i) const {
@@ -299,8 +338,9 @@ VecX TrajectoryProblem::withConsistentDrift(const VecX& x) {
       q += w.value[k] * P.row(w.first + k).transpose();
       qd += w.rate[k] * P.row(w.first + k).transpose();
     }
-    computeBaseMotion(model, work_->base, q);
-    phi = so3::log(so3::exp(phi) * so3::exp(freeBaseAngularVelocity(work_->base, qd) * dt));
+    BaseMotionData& base = work_->workers.front()->base;
+    computeBaseMotion(model, base, q);
+    phi = so3::log(so3::exp(phi) * so3::exp(freeBaseAngularVelocity(base, qd) * dt));
     out.segment<3>(first_phi_ + 3 * j) = phi;
   }
   return out;
@@ -337,6 +377,8 @@ std::vector<Mat3> TrajectoryProblem::baseAttitudes(const VecX& x) {
 void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool derivatives) {
   const Model& model = *data_.model;
   Workspace& ws = *work_;
+  using Worker = Workspace::Worker;
+  const int threads = settings_.threads;
   const bool free_base = settings_.base_mode == BaseMode::Free;
   const int cost_count = static_cast<int>(cost_scale_.size());
   const double T = settings_.duration;
@@ -384,7 +426,7 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
 
   // Derivative of a 3-vector function of the joints (base-motion sums
   // evaluated at q) by central differences, one arm re-evaluated at a time.
-  auto jointDerivative = [&](const VecX& q, const auto& f) {
+  auto jointDerivative = [&](BaseMotionData& base, const VecX& q, const auto& f) {
     MatX J(3, nj_);
     VecX q_step = q;
     for (std::size_t a = 0; a < model.arms.size(); ++a) {
@@ -392,42 +434,46 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
       for (std::size_t i = 0; i < arm.bodies.size(); ++i) {
         const int k = arm.first_joint + static_cast<int>(i);
         q_step[k] = q[k] + fd;
-        updateArm(model, ws.base, static_cast<int>(a), q_step);
-        combine(model, ws.base);
+        updateArm(model, base, static_cast<int>(a), q_step);
+        combine(model, base);
         const Vec3 plus = f();
         q_step[k] = q[k] - fd;
-        updateArm(model, ws.base, static_cast<int>(a), q_step);
-        combine(model, ws.base);
+        updateArm(model, base, static_cast<int>(a), q_step);
+        combine(model, base);
         const Vec3 minus = f();
         q_step[k] = q[k];
         J.col(k) = (plus - minus) / (2.0 * fd);
       }
-      updateArm(model, ws.base, static_cast<int>(a), q);
+      updateArm(model, base, static_cast<int>(a), q);
     }
-    combine(model, ws.base);
+    combine(model, base);
     return J;
   };
+  const Eigen::RowVectorXd no_gradient = Eigen::RowVectorXd::Zero(nj_);
 
-  // ---- free base: angular velocity at midpoints, drift defects
+  // ---- free base: angular velocity at midpoints, drift defects (rows of
+  // midpoint j are its own; its base-rate gradient is summed afterwards)
   Eigen::RowVectorXd base_rate_gradient = Eigen::RowVectorXd::Zero(derivatives ? nx_ : 0);
   double base_rate = 0.0;
   if (free_base) {
     ws.qm.resize(grid_);
     ws.qdm.resize(grid_);
     ws.w.resize(grid_);
-    for (int j = 0; j < grid_; ++j) {
+    ws.cost_dq.assign(grid_, no_gradient);
+    ws.cost_dqd.assign(grid_, no_gradient);
+    parallelFor(grid_, threads, [&](int j, int worker) {
+      BaseMotionData& base = ws.workers[worker]->base;
       sample(ws.mid_weights[j], ws.qm[j], ws.qdm[j], nullptr);
-      computeBaseMotion(model, ws.base, ws.qm[j]);
-      ws.w[j] = freeBaseAngularVelocity(ws.base, ws.qdm[j]);
-      base_rate += ws.w[j].squaredNorm() * dt;
+      computeBaseMotion(model, base, ws.qm[j]);
+      ws.w[j] = freeBaseAngularVelocity(base, ws.qdm[j]);
       const Vec3 a = ws.w[j] * dt;
       const Vec3 psi = so3::log(so3::exp(ws.phi[j]) * so3::exp(a));
       const int row = first_drift_ + 3 * j;
       out.g.segment<3>(row) = ws.phi[j + 1] - psi;
-      if (!derivatives) continue;
-      const MatX dw_dqd = -ws.base.G;
+      if (!derivatives) return;
+      const MatX dw_dqd = -base.G;
       const VecX& qdm = ws.qdm[j];
-      const MatX dw_dq = jointDerivative(ws.qm[j], [&] { return freeBaseAngularVelocity(ws.base, qdm); });
+      const MatX dw_dq = jointDerivative(base, ws.qm[j], [&] { return freeBaseAngularVelocity(base, qdm); });
       const Mat3 Jr_psi_inverse = so3::rightJacobianInverse(psi);
       const Mat3 d_dw = -Jr_psi_inverse * so3::rightJacobian(a) * dt;
       const MatX dq = d_dw * dw_dq, dqd = d_dw * dw_dqd;
@@ -436,7 +482,13 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
       if (j >= 1)
         out.jacobian.block<3, 3>(row, phiColumn(j)) -=
             Jr_psi_inverse * so3::exp(a).transpose() * so3::rightJacobian(ws.phi[j]);
-      const MatX gq = 2.0 * dt * ws.w[j].transpose() * dw_dq, gqd = 2.0 * dt * ws.w[j].transpose() * dw_dqd;
+      ws.cost_dq[j] = 2.0 * dt * ws.w[j].transpose() * dw_dq;
+      ws.cost_dqd[j] = 2.0 * dt * ws.w[j].transpose() * dw_dqd;
+    });
+    for (int j = 0; j < grid_; ++j) {
+      base_rate += ws.w[j].squaredNorm() * dt;
+      if (!derivatives) continue;
+      const MatX gq = ws.cost_dq[j], gqd = ws.cost_dqd[j];
       scatter(ws.mid_weights[j], &gq, &gqd, nullptr, base_rate_gradient);
     }
   }
@@ -464,23 +516,31 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
     } else if (term.name == "base_torque") {
       // L at grid points; T_B ~ (L_{j+1} - L_j) / dt.
       std::vector<Vec3> L(grid_ + 1);
-      for (int j = 0; j <= grid_; ++j) {
-        computeBaseMotion(model, ws.base, ws.q[j]);
-        L[j] = heldBaseAngularMomentum(ws.base, ws.qd[j]);
-      }
+      parallelFor(grid_ + 1, threads, [&](int j, int worker) {
+        BaseMotionData& base = ws.workers[worker]->base;
+        computeBaseMotion(model, base, ws.q[j]);
+        L[j] = heldBaseAngularMomentum(base, ws.qd[j]);
+      });
       for (int j = 0; j < grid_; ++j) value += (L[j + 1] - L[j]).squaredNorm() / dt;
-      if (derivatives)
-        for (int j = 0; j <= grid_; ++j) {
+      if (derivatives) {
+        ws.cost_dq.assign(grid_ + 1, no_gradient);
+        ws.cost_dqd.assign(grid_ + 1, no_gradient);
+        parallelFor(grid_ + 1, threads, [&](int j, int worker) {
+          BaseMotionData& base = ws.workers[worker]->base;
           Vec3 c = Vec3::Zero();  // d value / d L_j
           if (j > 0) c += 2.0 * (L[j] - L[j - 1]) / dt;
           if (j < grid_) c -= 2.0 * (L[j + 1] - L[j]) / dt;
-          computeBaseMotion(model, ws.base, ws.q[j]);
+          computeBaseMotion(model, base, ws.q[j]);
           const VecX& qd = ws.qd[j];
-          const MatX dL_dq = jointDerivative(ws.q[j], [&] { return heldBaseAngularMomentum(ws.base, qd); });
-          const MatX gq = c.transpose() * dL_dq;
-          const MatX gqd = c.transpose() * ws.base.A;
+          const MatX dL_dq = jointDerivative(base, ws.q[j], [&] { return heldBaseAngularMomentum(base, qd); });
+          ws.cost_dq[j] = c.transpose() * dL_dq;
+          ws.cost_dqd[j] = c.transpose() * base.A;
+        });
+        for (int j = 0; j <= grid_; ++j) {
+          const MatX gq = ws.cost_dq[j], gqd = ws.cost_dqd[j];
           scatter(ws.grid_weights[j], &gq, &gqd, nullptr, gradient);
         }
+      }
     }
     const double weight = cost_scale_[term.index] * termWeight(term.name);
     out.cost_terms[term.index] = weight * value;
@@ -496,14 +556,15 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
     MatX dp_dq;    // d p_IB / d joints (3 x nj)
     Mat3 dp_deps;  // d p_IB / d eps (right increment of the attitude)
   };
-  auto basePose = [&](int j) {
+  auto basePoseAt = [&](BaseMotionData& base, const VecX& q, const Vec3& phi) {
     BasePose pose;
-    pose.R = data_.R_IB0 * so3::exp(ws.phi[j]);
-    pose.q_full = configurationWithCenterOfMass(model, ws.base, pose.R, data_.c_I, ws.q[j]);
-    pose.dp_dq = -pose.R * ws.base.C;
-    pose.dp_deps = pose.R * so3::hat(ws.base.c_B);
+    pose.R = data_.R_IB0 * so3::exp(phi);
+    pose.q_full = configurationWithCenterOfMass(model, base, pose.R, data_.c_I, q);
+    pose.dp_dq = -pose.R * base.C;
+    pose.dp_deps = pose.R * so3::hat(base.c_B);
     return pose;
   };
+  auto basePose = [&](BaseMotionData& base, int j) { return basePoseAt(base, ws.q[j], ws.phi[j]); };
   // Row Jacobian from sensitivities to the joints and to the attitude's
   // right increment eps at grid point j (eps = J_r(phi_j) dphi_j).
   auto addRow = [&](int row, int j, const Eigen::RowVectorXd& d_dq, const Eigen::RowVector3d& d_deps) {
@@ -512,12 +573,12 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
     if (free_base && j >= 1) out.jacobian.block<1, 3>(row, phiColumn(j)) += d_deps * so3::rightJacobian(ws.phi[j]);
   };
 
-  // ---- clearance
+  // ---- clearance (rows of grid point j are its own)
   const int categories = static_cast<int>(categories_.size());
-  for (int j = 1; j <= grid_; ++j) {
+  auto clearanceRows = [&](Worker& worker, int j) {
     const CollisionModel& cm = j > pre_index_ ? *data_.grasp_collision : *data_.collision;
-    const BasePose pose = basePose(j);
-    const ClearanceResult result = clearance(cm, ws.collision, pose.q_full);
+    const BasePose pose = basePose(worker.base, j);
+    const ClearanceResult result = clearance(cm, worker.collision, pose.q_full);
     for (int c = 0; c < categories; ++c) {
       const int row = first_clearance_ + (j - 1) * categories + c;
       const PairDistance& pd = result.category(categories_[c]);
@@ -527,21 +588,21 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
       }
       out.g[row] = pd.distance;
       if (!derivatives) continue;
-      const VecX g = distanceGradient(cm, ws.collision, pd);
+      const VecX g = distanceGradient(cm, worker.collision, pd);
       const Vec3 g_v = g.head<3>(), g_w = g.segment<3>(3);
       const Eigen::RowVectorXd d_dq = g.tail(nj_).transpose() + g_v.transpose() * pose.dp_dq;
       const Eigen::RowVector3d d_deps = g_w.transpose() + g_v.transpose() * pose.dp_deps;
       addRow(row, j, d_dq, d_deps);
     }
-  }
+  };
 
-  // ---- tool terms
-  auto toolRows = [&](int j, int first_row, bool approach, bool pre) {
-    const BasePose pose = basePose(j);
-    forwardKinematics(model, ws.kinematics, pose.q_full);
+  // ---- tool terms (rows of grid point j are its own)
+  auto toolRows = [&](Worker& worker, int j, int first_row, bool approach, bool pre) {
+    const BasePose pose = basePose(worker.base, j);
+    forwardKinematics(model, worker.kinematics, pose.q_full);
     for (std::size_t g = 0; g < data_.goals.size(); ++g) {
       const ArmGoal& goal = data_.goals[g];
-      const Eigen::Isometry3d X_IT = toolPose(model, ws.kinematics, goal.arm);
+      const Eigen::Isometry3d X_IT = toolPose(model, worker.kinematics, goal.arm);
       const Eigen::Isometry3d& X_des = (pre && !approach) ? goal.X_IPre : goal.X_IG;
       const Vec3 e_R = so3::log(X_des.linear() * X_IT.linear().transpose());
       const int row = first_row + static_cast<int>(g) * (approach ? 5 : 6);
@@ -555,7 +616,7 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
         out.g.segment<3>(row + 3) = e_R;
       }
       if (!derivatives) continue;
-      const MatX J = toolJacobian(model, ws.kinematics, goal.arm);
+      const MatX J = toolJacobian(model, worker.kinematics, goal.arm);
       // [dp_T; dtheta_T] per joint and per eps, the base following.
       const MatX d_dq = J.rightCols(nj_) + J.leftCols<3>() * pose.dp_dq;
       const Eigen::Matrix<double, 6, 3> d_deps = J.middleCols<3>(3) + J.leftCols<3>() * pose.dp_deps;
@@ -576,10 +637,49 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
       for (int r = 0; r < rows; ++r) addRow(row + r, j, e_dq.row(r), e_deps.row(r));
     }
   };
-  if (rows_grasp_ > 0) toolRows(grid_, first_grasp_, false, false);
-  if (rows_pre_ > 0) toolRows(pre_index_, first_pre_, false, true);
-  for (int j = pre_index_ + 1, r = first_approach_; j < grid_; ++j, r += 5 * static_cast<int>(data_.goals.size()))
-    toolRows(j, r, true, false);
+  const int goals = static_cast<int>(data_.goals.size());
+  parallelFor(grid_, threads, [&](int index, int worker_index) {
+    Worker& worker = *ws.workers[worker_index];
+    const int j = grid_ - index;  // the end first: it has the most rows
+    clearanceRows(worker, j);
+    if (goals == 0) return;
+    if (j == grid_) toolRows(worker, grid_, first_grasp_, false, false);
+    if (j == pre_index_) toolRows(worker, pre_index_, first_pre_, false, true);
+    if (j > pre_index_ && j < grid_) toolRows(worker, j, first_approach_ + (j - pre_index_ - 1) * 5 * goals, true, false);
+  });
+
+  // ---- clearance at the extra instants
+  const int extras = static_cast<int>(settings_.extra_clearance_times.size());
+  parallelFor(extras, threads, [&](int e, int worker_index) {
+    Worker& worker = *ws.workers[worker_index];
+    const double t = settings_.extra_clearance_times[e];
+    const int j = extraInterval(e);
+    const double s = std::clamp(t / dt - j, 0.0, 1.0);
+    VecX q, qd;
+    sample(ws.extra_weights[e], q, qd, nullptr);
+    const Vec3 phi = (1.0 - s) * ws.phi[j] + s * ws.phi[j + 1];
+    const CollisionModel& cm = t > preGraspTime() ? *data_.grasp_collision : *data_.collision;
+    const BasePose pose = basePoseAt(worker.base, q, phi);
+    const ClearanceResult result = clearance(cm, worker.collision, pose.q_full);
+    for (int c = 0; c < categories; ++c) {
+      const int row = first_extra_ + e * categories + c;
+      const PairDistance& pd = result.category(categories_[c]);
+      if (pd.pair < 0) {
+        out.g[row] = kNoPair;
+        continue;
+      }
+      out.g[row] = pd.distance;
+      if (!derivatives) continue;
+      const VecX g = distanceGradient(cm, worker.collision, pd);
+      const Vec3 g_v = g.head<3>(), g_w = g.segment<3>(3);
+      const MatX d_dq = g.tail(nj_).transpose() + g_v.transpose() * pose.dp_dq;
+      scatter(ws.extra_weights[e], &d_dq, nullptr, nullptr, out.jacobian.row(row));
+      if (!free_base) continue;
+      const Eigen::RowVector3d d_dphi = (g_w.transpose() + g_v.transpose() * pose.dp_deps) * so3::rightJacobian(phi);
+      if (j >= 1) out.jacobian.block<1, 3>(row, phiColumn(j)) += (1.0 - s) * d_dphi;
+      out.jacobian.block<1, 3>(row, phiColumn(j + 1)) += s * d_dphi;
+    }
+  });
 
   // ---- rates (linear): the derivative's control points
   for (int i = 2, r = first_rate_; i <= n_ - 4; ++i) {

@@ -93,6 +93,15 @@ struct TrajectoryProblemSettings {
   double weight_base_torque = 1.0;
   double weight_smoothness = 1.0;
   double finite_difference_step = 1e-6;  ///< [rad], for the momentum terms
+  /// Further instants of the clearance rows, between grid points [s]: where
+  /// a continuous check of an earlier solution found the motion closer than
+  /// the grid saw (refinement). The free base's drift there is interpolated
+  /// linearly between the neighbouring grid points' drift variables (the
+  /// drift changes by ~1e-4 rad between them).
+  std::vector<double> extra_clearance_times;
+  /// Threads evaluating the grid points (each with its own workspace); the
+  /// values and derivatives are the same for any count, bit for bit.
+  int threads = 1;
 };
 
 /// Everything fixed about one capture's optimisation.
@@ -156,6 +165,9 @@ class TrajectoryProblem : public DifferentiableProblem {
   ~TrajectoryProblem() override;
 
   int variableCount() const override { return nx_; }
+  /// The leading variables: the control points (the rest, free base, are
+  /// the drift at the grid points).
+  int controlVariableCount() const { return first_phi_; }
   int constraintCount() const override { return ng_; }
   const std::vector<Term>& terms() const override { return terms_; }
   void evaluate(const VecX& x, ProblemEvaluation& out, bool derivatives) override;
@@ -174,10 +186,11 @@ class TrajectoryProblem : public DifferentiableProblem {
   VecX withConsistentDrift(const VecX& x);
   /// Sets the normalisation of the cost terms from their values at x.
   void normaliseCosts(const VecX& x);
-  /// Lowers each clearance row's bound (the margin) to its value at x where
-  /// x is closer, but never below `floor`: a start, pre-grasp or grasp
+  /// Lowers each grid clearance row's bound (the margin) to its value at x
+  /// where x is closer, but never below `floor`: a start, pre-grasp or grasp
   /// posture just inside the margin's allowance stays feasible, and nothing
-  /// may come closer than `floor`.
+  /// may come closer than `floor`. The rows at the extra instants keep the
+  /// margin (they are there because an earlier solution came too close).
   void relaxClearanceBounds(const VecX& x, double floor);
 
   MatX controlPoints(const VecX& x) const;
@@ -196,6 +209,7 @@ class TrajectoryProblem : public DifferentiableProblem {
   struct Workspace;
   void buildStructure();
   double rateCoefficient(int i) const;
+  int extraInterval(int e) const;  ///< the grid interval [j, j + 1] holding extra instant e
   double termWeight(const std::string& name) const;
 
   TrajectoryProblemData data_;
@@ -211,6 +225,7 @@ class TrajectoryProblem : public DifferentiableProblem {
   // Row layout.
   int rows_drift_ = 0, rows_clearance_ = 0, rows_grasp_ = 0, rows_pre_ = 0, rows_approach_ = 0, rows_rate_ = 0;
   int first_drift_ = 0, first_clearance_ = 0, first_grasp_ = 0, first_pre_ = 0, first_approach_ = 0, first_rate_ = 0;
+  int rows_extra_ = 0, first_extra_ = 0;  ///< clearance rows at the extra instants
   int first_phi_ = 0;  ///< first drift variable (free base)
 };
 

@@ -10,7 +10,9 @@
 //   missed_unreachable   a proven-unreachable case not reported unreachable
 //   missed_penetration   a penetrating handle not refused
 //   median_s, p95_s      planning time per call
-// SRW_BATTERY_CASES and SRW_BATTERY_SEEDS shrink it for a quick look.
+// SRW_BATTERY_CASES and SRW_BATTERY_SEEDS shrink it for a quick look;
+// SRW_BATTERY_ONLY=3,17,41 plans those cases alone (the classes and the
+// generator are unchanged); SRW_BATTERY_IPOPT_PRINT=5 shows Ipopt's log.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -18,6 +20,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <set>
+#include <sstream>
 
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
@@ -52,6 +56,16 @@ const std::vector<Classified>& battery() {
   return cases;
 }
 
+std::set<int> onlyCases() {
+  std::set<int> only;
+  const char* value = std::getenv("SRW_BATTERY_ONLY");
+  if (!value) return only;
+  std::stringstream list(value);
+  for (std::string item; std::getline(list, item, ',');)
+    if (!item.empty()) only.insert(std::stoi(item));
+  return only;
+}
+
 double percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -63,16 +77,19 @@ void BM_CaptureBattery(benchmark::State& state) {
   const Model& model = testing::referenceRobot();
   const std::vector<Classified>& cases = battery();
   const int seeds = environmentInt("SRW_BATTERY_SEEDS", 5);
+  const std::set<int> only = onlyCases();
   for (auto _ : state) {
     std::vector<double> times;
     int feasible = 0, feasible_solved = 0, false_unreachable = 0, false_success = 0, false_grasp = 0,
         missed_unreachable = 0, missed_penetration = 0, reachable_calls = 0;
     std::map<std::string, int> outcomes;
     for (std::size_t c = 0; c < cases.size(); ++c) {
+      if (!only.empty() && !only.count(static_cast<int>(c))) continue;
       const Classified& k = cases[c];
       for (int seed = 1; seed <= seeds; ++seed) {
         CapturePlannerOptions options;
         options.seed = static_cast<unsigned>(seed);
+        options.optimizer.print_level = environmentInt("SRW_BATTERY_IPOPT_PRINT", 0);
         const auto began = std::chrono::steady_clock::now();
         const CapturePlan plan = planCapture(model, k.battery_case.target, k.battery_case.start, options);
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
@@ -112,7 +129,9 @@ void BM_CaptureBattery(benchmark::State& state) {
     state.counters["p95_s"] = percentile(times, 0.95);
   }
 }
-BENCHMARK(BM_CaptureBattery)->Iterations(1)->Unit(benchmark::kSecond);
+// One run of the whole battery is the measurement (its counters are
+// medians and p95s over the calls); repeating it would take an hour.
+BENCHMARK(BM_CaptureBattery)->Iterations(1)->Repetitions(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 

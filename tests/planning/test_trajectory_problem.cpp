@@ -67,10 +67,14 @@ TEST_P(Derivatives, EveryTermMatchesCentralDifferences) {
   settings.control_points = 10;
   settings.subsamples = 2;
   settings.approach_intervals = 2;
+  // Refinement rows between grid points (the drift interpolated), before
+  // and after the pre-grasp.
+  settings.extra_clearance_times = {3.3, 7.1, 12.9, 18.7};
   TrajectoryProblem problem(f.data(), settings);
   const VecX x = perturbedPoint(problem, f.model, 3);
   const DerivativeCheck check = checkDerivatives(problem, x, 1e-6);
-  std::vector<std::string> expected = {"smoothness", "clearance", "grasp", "pregrasp", "approach", "rate_limits"};
+  std::vector<std::string> expected = {"smoothness", "clearance", "clearance_refined", "grasp",
+                                       "pregrasp",   "approach",  "rate_limits"};
   if (GetParam() == BaseMode::Free) {
     expected.insert(expected.end(), {"final_drift", "base_rate", "drift_defects"});
   } else {
@@ -87,6 +91,37 @@ TEST_P(Derivatives, EveryTermMatchesCentralDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(BaseModes, Derivatives, ::testing::Values(BaseMode::Free, BaseMode::Held),
                          [](const ::testing::TestParamInfo<BaseMode>& info) { return std::string(baseModeName(info.param)); });
+
+// The grid points are evaluated on several threads, each with its own
+// workspace, and the per-point contributions summed in order: the values and
+// derivatives are the same bits for any thread count.
+TEST_P(Derivatives, EvaluationDoesNotDependOnTheThreadCount) {
+  Fixture f;
+  TrajectoryProblemSettings settings;
+  settings.base_mode = GetParam();
+  settings.duration = 20.0;
+  settings.control_points = 10;
+  settings.subsamples = 2;
+  settings.approach_intervals = 2;
+  settings.extra_clearance_times = {5.5, 17.25};
+  TrajectoryProblem serial(f.data(), settings);
+  const VecX x = perturbedPoint(serial, f.model, 5);
+  ProblemEvaluation one;
+  serial.evaluate(x, one, true);
+  for (int threads : {2, 3}) {
+    settings.threads = threads;
+    TrajectoryProblem parallel(f.data(), settings);
+    parallel.normaliseCosts(x);
+    serial.normaliseCosts(x);
+    serial.evaluate(x, one, true);
+    ProblemEvaluation many;
+    parallel.evaluate(x, many, true);
+    EXPECT_EQ(one.cost, many.cost) << threads;
+    EXPECT_TRUE(one.g == many.g) << threads;
+    EXPECT_TRUE(one.cost_gradient == many.cost_gradient) << threads;
+    EXPECT_TRUE(one.jacobian == many.jacobian) << threads;
+  }
+}
 
 // The check is not vacuous: a problem whose clearance Jacobian is off by 1 %
 // is caught, and only that term.
