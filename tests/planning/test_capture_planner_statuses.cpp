@@ -342,3 +342,31 @@ TEST(CapturePlannerStatuses, StartBeyondTheElbowFoldFromEveryGraspIsNoPathWithin
 
 }  // namespace
 }  // namespace srw
+
+namespace srw {
+namespace {
+
+// --time-budget bounds the whole call, not the stages that used to count
+// it: budgets far below what the reference capture needs (about 2 s of CPU)
+// end in time_budget_exceeded (or, in the sampling stage,
+// no_path_within_budget), naming the stage, within a slack of one stage
+// step (an Ipopt iteration, a control instant) that a loaded machine may
+// stretch. Without the shared deadline the goal stage, the verification
+// and the execution check ran past any budget.
+TEST(CapturePlannerStatuses, TimeBudgetBoundsTheWholeCall) {
+  for (double budget : {0.02, 0.2, 0.6}) {
+    CapturePlannerOptions options;
+    options.time_budget = budget;
+    const CapturePlan plan = planCapture(robot(), referenceTarget(), stowed(), options);
+    SCOPED_TRACE("budget " + std::to_string(budget) + " s: " + planStatusName(plan.status) + ": " + plan.message);
+    EXPECT_TRUE(plan.status == PlanStatus::TimeBudgetExceeded || plan.status == PlanStatus::NoPathWithinBudget);
+    if (plan.status == PlanStatus::TimeBudgetExceeded) {
+      EXPECT_NE(plan.message.find("ran out in"), std::string::npos);
+      EXPECT_EQ(plan.trajectory, nullptr);
+    }
+    EXPECT_LE(plan.times.total, budget + 0.5 + 0.5 * budget);
+  }
+}
+
+}  // namespace
+}  // namespace srw

@@ -1,0 +1,103 @@
+// The planner on the first cases of the battery nobody tuned it to
+// (tests/support/capture_battery.hpp, generator seed 2026: the cases the
+// battery benchmark starts with), each classified without the planner, and
+// the planner's answer held to that class on two seeds:
+// - goal feasible (an independent IK reached every handle and a combination
+//   of those postures is clear): success on both seeds, verified on the
+//   executed motion (clear, tools within 1 mm and 0.1 deg);
+// - penetrating (the tool's capsule at the grasp frame is inside the cube
+//   by the closed-form distance): handle_penetrates;
+// - proven unreachable (the chain is too short even with the base's
+//   largest recoil): unreachable, with a distance that is at least the
+//   proof's lower bound and the same on both seeds (to 1 mm);
+// - any other class: whatever the status, never a success that the
+//   executed motion does not bear out.
+// Every case: the same status on both seeds, and an unreachable distance
+// that does not depend on the seed.
+// The whole battery (64 cases, 5 seeds) is `make bench`'s
+// bench_capture_battery.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planning/capture_planner.hpp"
+#include "tests/support/capture_battery.hpp"
+#include "tests/support/reference_robot.hpp"
+
+namespace srw {
+namespace {
+
+constexpr int kCases = 16;
+
+TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
+  const Model& model = testing::referenceRobot();
+  std::mt19937 rng(2026);
+  const std::vector<testing::BatteryCase> cases =
+      testing::captureBattery(model, testing::stowedState().q.tail(model.nj), rng, kCases);
+  int feasible = 0, checked = 0;
+  for (int c = 0; c < kCases; ++c) {
+    const testing::BatteryCase& bc = cases[c];
+    std::mt19937 classify_rng(7 + c);  // per case: the class does not depend on the others
+    const testing::Feasibility feasibility =
+        testing::classifyCase(model, bc, CapturePlannerOptions().margin, 24, classify_rng);
+    std::vector<CapturePlan> plans;
+    for (unsigned seed : {1u, 2u}) {
+      CapturePlannerOptions options;
+      options.seed = seed;
+      options.time_budget = 120.0;  // not what is tested here: a loaded machine must not turn it into a status
+      plans.push_back(planCapture(model, bc.target, bc.start, options));
+    }
+    for (std::size_t s = 0; s < plans.size(); ++s) {
+      const CapturePlan& plan = plans[s];
+      SCOPED_TRACE(bc.description + " [" + testing::feasibilityClassName(feasibility.klass) + "], seed " +
+                   std::to_string(s + 1) + ": " + planStatusName(plan.status) + ": " + plan.message);
+      if (plan.status == PlanStatus::Success) {
+        EXPECT_TRUE(plan.execution.verified);
+        EXPECT_LE(plan.execution.final_position_error, 1e-3);
+        EXPECT_LE(plan.execution.final_angle_error, 0.1 * 3.14159265358979323846 / 180.0);
+      }
+      switch (feasibility.klass) {
+        case testing::FeasibilityClass::GoalFeasible:
+          EXPECT_EQ(plan.status, PlanStatus::Success);
+          break;
+        case testing::FeasibilityClass::Penetrating:
+          EXPECT_EQ(plan.status, PlanStatus::HandlePenetrates);
+          break;
+        case testing::FeasibilityClass::ProvenUnreachable:
+          EXPECT_EQ(plan.status, PlanStatus::Unreachable);
+          // The planner names the first arm it finds out of reach, which
+          // may be another than the one of the proof.
+          if (plan.unreachable_arm == feasibility.arm)
+            EXPECT_GE(plan.out_of_reach, feasibility.unreachable_lower_bound - 1e-3);
+          break;
+        default:  // reachable or undetermined: any status, a success verified (above)
+          break;
+      }
+    }
+    EXPECT_EQ(plans[0].status, plans[1].status) << bc.description << ": the seed changed the outcome";
+    // An unreachable position is a least distance over all postures: never
+    // more than one an independent search attains (random samples refined
+    // by Newton steps on core's kinematics).
+    if (plans[0].status == PlanStatus::Unreachable && plans[0].out_of_reach > 0.0) {
+      const CapturePlan& plan = plans[0];
+      for (const Handle& h : bc.target.handles) {
+        if (h.arm != plan.unreachable_arm) continue;
+        std::mt19937 search_rng(11 + c);
+        const double attained = testing::leastToolDistance(model, h.arm, bc.target.graspPose(h).translation(),
+                                                           bc.start.q, 2000, 20, search_rng);
+        EXPECT_LE(plan.out_of_reach, attained + 1e-3) << bc.description;
+      }
+    }
+    if (plans[0].status == PlanStatus::Unreachable && plans[1].status == PlanStatus::Unreachable) {
+      EXPECT_NEAR(plans[0].out_of_reach, plans[1].out_of_reach, 1e-3) << bc.description;
+      EXPECT_NEAR(plans[0].out_of_reach_angle, plans[1].out_of_reach_angle, 1e-3) << bc.description;
+    }
+    feasible += feasibility.klass == testing::FeasibilityClass::GoalFeasible;
+    ++checked;
+  }
+  EXPECT_EQ(checked, kCases);
+  EXPECT_GE(feasible, 2) << "the subset must hold goal-feasible cases, or it proves nothing about success";
+}
+
+}  // namespace
+}  // namespace srw
