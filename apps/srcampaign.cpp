@@ -41,7 +41,7 @@ int runOneSample(const Campaign& campaign, int index, const std::string& output_
   StagedDirectory out(output_dir);
   SampleDetails details;
   const json record = runSample(campaign, index, &details);
-  writeFileAtomically(out.file("record.json"), record.dump(2) + "\n");
+  writeJsonAtomically(out.file("record.json"), record);
   std::vector<std::string> files{"record.json"};
   const Model& model = campaign.model;
   if (details.plan) {
@@ -60,12 +60,12 @@ int runOneSample(const Campaign& campaign, int index, const std::string& output_
                               {"predicted_min_clearance_m", plan.plan_clearance.overall_minimum},
                               {"nominal_execution_verified", plan.execution.verified}};
     }
-    writeFileAtomically(out.file("plan_report.json"), report.dump(2) + "\n");
+    writeJsonAtomically(out.file("plan_report.json"), report);
     files.push_back("plan_report.json");
   }
   if (details.run && details.scenario) {
     writeFileAtomically(out.file("history.csv"), historyCsv(model, *details.run));
-    writeFileAtomically(out.file("summary.json"), summaryJson(model, *details.scenario, *details.run));
+    writeJsonAtomically(out.file("summary.json"), summaryJson(model, *details.scenario, *details.run));
     files.insert(files.end(), {"history.csv", "summary.json"});
     std::string error;
     if (details.run->history.size() >= 2 &&
@@ -77,7 +77,7 @@ int runOneSample(const Campaign& campaign, int index, const std::string& output_
   }
   out.commit();
   if (!quiet) {
-    std::printf("srcampaign: sample %d (seed %s): %s%s%s\n", index, record.value("seed", json()).dump().c_str(),
+    std::printf("srcampaign: sample %d (seed %s): %s%s%s\n", index, finiteJsonText(record.value("seed", json()), "the seed", -1).c_str(),
                 record["outcome"].get<std::string>().c_str(), record["reason"].get<std::string>().empty() ? "" : ": ",
                 record["reason"].get<std::string>().c_str());
     std::printf("srcampaign: results in %s/:", output_dir.c_str());
@@ -159,7 +159,7 @@ int runCampaign(const Campaign& campaign, const std::string& output_dir, int thr
   json summary = summarizeCampaign(campaign, records);
   summary["timing"]["parallelism"] = {{"mpi", mpi}, {"processes", processes}, {"threads", threads}};
   writeFileAtomically((dir / "samples.csv").string(), samplesCsv(records));
-  writeFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+  writeJsonAtomically((dir / "summary.json").string(), summary);
   writeFileAtomically((dir / "summary.md").string(), summaryMarkdown(summary));
   std::string error;
   std::vector<std::string> plots;

@@ -85,7 +85,7 @@ bool runSamplesMpi(const Campaign& campaign, const std::vector<int>& pending, in
             int index = -1;
             check(MPI_Recv(&index, 1, MPI_INT, 0, kAssign + t, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv index");
             if (index < 0) break;
-            const std::string text = runSample(campaign, index).dump();
+            const std::string text = recordLine(runSample(campaign, index));
             check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kRecord, MPI_COMM_WORLD),
                   "MPI_Send record");
           }

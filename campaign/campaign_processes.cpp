@@ -53,7 +53,7 @@ bool writeAll(int fd, const std::string& text) {
     if (newline != std::string::npos) {
       const int index = std::stoi(pending.substr(0, newline));
       pending.erase(0, newline + 1);
-      if (!writeAll(out, runSample(campaign, index).dump() + "\n")) ::_exit(1);
+      if (!writeAll(out, recordLine(runSample(campaign, index)) + "\n")) ::_exit(1);
       continue;
     }
     const ssize_t n = ::read(in, chunk, sizeof chunk);

@@ -59,7 +59,7 @@ RecordLog::~RecordLog() {
 }
 
 void RecordLog::append(const nlohmann::json& record) {
-  const std::string line = record.dump() + "\n";
+  const std::string line = recordLine(record) + "\n";
   const std::lock_guard<std::mutex> lock(mutex_);
   if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
     throw std::runtime_error("cannot append to the records file " + name_);

@@ -6,6 +6,7 @@
 
 #include "collision/collision_model.hpp"
 #include "core/free_floating.hpp"
+#include "core/output_file.hpp"
 #include "core/rotation.hpp"
 #include "planning/execution_check.hpp"
 
@@ -306,6 +307,20 @@ json runSample(const Campaign& campaign, int index, SampleDetails* details) {
   record["figures"] = figures;
   record["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start_time).count();
   return record;
+}
+
+std::string recordLine(const nlohmann::json& record) {
+  const std::string what = "the record of sample " + std::to_string(record.value("sample", -1));
+  try {
+    return finiteJsonText(record, what, -1);
+  } catch (const NonFiniteOutput& error) {
+    nlohmann::json failed;
+    failed["sample"] = record.value("sample", -1);
+    if (record.contains("seed")) failed["seed"] = record["seed"];
+    failed["outcome"] = "error";
+    failed["reason"] = error.what();
+    return finiteJsonText(failed, what, -1);
+  }
 }
 
 }  // namespace srw

@@ -63,6 +63,11 @@ struct SampleDetails {
 /// `details`, fills it.
 nlohmann::json runSample(const Campaign& campaign, int index, SampleDetails* details = nullptr);
 
+/// The record as one line of the records file (compact JSON, through the
+/// workbench's guarded writer). A figure that is not finite does not lose
+/// the sample: the line is then an `error` record naming the figure.
+std::string recordLine(const nlohmann::json& record);
+
 /// The sample's outcome counts as a success.
 inline bool recordSucceeded(const nlohmann::json& record) { return record.at("outcome") == "success"; }
 

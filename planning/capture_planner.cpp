@@ -497,7 +497,11 @@ class Planner {
       if (checker.isMotionValid(start_, plan.pregrasp_joints)) transfers.push_back({start_, plan.pregrasp_joints});
     }
     std::unique_ptr<JointPath> result;
-    for (std::size_t start_index = 0; !result && remaining() > 0.0; ++start_index) {
+    // An executed motion that is clear but does not end at the grasp (or
+    // breaks a torque limit) is the executor's shortfall, not the path's:
+    // no other path or margin mends it.
+    bool executor_falls_short = false;
+    for (std::size_t start_index = 0; !result && !executor_falls_short && remaining() > 0.0; ++start_index) {
       if (start_index == transfers.size()) {
         if (transfers.size() >= 3) break;
         std::vector<VecX> other;
@@ -557,6 +561,10 @@ class Planner {
           executed_ = std::move(scaled);
           if (plan.execution.verified) {
             result = std::move(executed_);
+            break;
+          }
+          if (plan.execution.clearance.clear) {
+            executor_falls_short = true;
             break;
           }
           const double shortfall = verificationMargin() - plan.execution.clearance.overall_minimum;

@@ -21,7 +21,7 @@ TEST(JsonSingleWriter, NoSourceSerialisesJsonOutsideTheGuardedWriter) {
   const fs::path writer = root / "core" / "output_file.hpp";
   std::vector<std::string> offenders;
   int files = 0;
-  for (const char* folder : {"apps", "core", "control", "planning", "collision", "view"}) {
+  for (const char* folder : {"apps", "core", "control", "planning", "collision", "view", "campaign"}) {
     if (!fs::exists(root / folder)) continue;
     for (const auto& entry : fs::recursive_directory_iterator(root / folder)) {
       const std::string extension = entry.path().extension().string();
