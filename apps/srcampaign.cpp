@@ -18,6 +18,7 @@
 #include "core/joint_trajectory.hpp"
 #include "core/output_file.hpp"
 #include "core/parallel.hpp"
+#include "planning/plan_report.hpp"
 
 namespace {
 
@@ -46,19 +47,16 @@ int runOneSample(const Campaign& campaign, int index, const std::string& output_
   const Model& model = campaign.model;
   if (details.plan) {
     const CapturePlan& plan = *details.plan;
-    json report = {{"status", planStatusName(plan.status)},
-                   {"message", plan.message},
-                   {"times_s", {{"goals", plan.times.goals}, {"sampling", plan.times.sampling},
-                                {"optimization", plan.times.optimization}, {"verification", plan.times.verification},
-                                {"total", plan.times.total}}}};
+    // srplan's own outputs, written by the same module (planning/plan_report.hpp).
+    // The target is the sample's perturbed one, the start the campaign file's.
+    PlanReportInputs inputs{campaign.target_file + " (perturbed: record.json)", campaign.robot_file, campaign.file,
+                            campaign.planner};
+    json report = planReportJson(model, plan, inputs);
     if (plan.trajectory) {
       writeFileAtomically(out.file("trajectory.csv"), formatJointTrajectoryCsv(planTrajectory(model, plan)));
-      files.push_back("trajectory.csv");
-      report["trajectory"] = {{"duration_s", plan.trajectory->duration()},
-                              {"pregrasp_time_s", plan.pregrasp_time},
-                              {"predicted_final_drift_rad", plan.plan_figures.final_drift},
-                              {"predicted_min_clearance_m", plan.plan_clearance.overall_minimum},
-                              {"nominal_execution_verified", plan.execution.verified}};
+      writeFileAtomically(out.file("plan_history.csv"), planHistoryCsv(model, plan));
+      files.insert(files.end(), {"trajectory.csv", "plan_history.csv"});
+      report["trajectory"]["file"] = "trajectory.csv";
     }
     writeJsonAtomically(out.file("plan_report.json"), report);
     files.push_back("plan_report.json");

@@ -20,6 +20,7 @@ add_library(srw_planning
   trajectory_figures.cpp
   execution_check.cpp
   capture_planner.cpp
+  plan_report.cpp
   plan_cost.cpp
 )
 target_include_directories(srw_planning PUBLIC ${PROJECT_SOURCE_DIR})

@@ -196,6 +196,9 @@ TEST(GraspSet, AnExecutionThatFallsShortOfThePlanIsCaught) {
   options.execution.feedforward = FeedForward::ControlModel;
   options.execution.control_model = ControlModelKind::Paper;
   options.execution.settle_time = 0.0;
+  // The budget is not what is tested: a loaded machine must not turn it
+  // into the status.
+  options.time_budget = 120.0;
   const CapturePlan plan = planCapture(robot(), referenceTarget(), stowed(), options);
   ASSERT_TRUE(plan.plan_clearance.clear);
   EXPECT_EQ(plan.status, PlanStatus::ExecutionNotVerified) << plan.message;
