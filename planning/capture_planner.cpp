@@ -497,9 +497,10 @@ class Planner {
       if (checker.isMotionValid(start_, plan.pregrasp_joints)) transfers.push_back({start_, plan.pregrasp_joints});
     }
     std::unique_ptr<JointPath> result;
-    // An executed motion that is clear but does not end at the grasp (or
-    // breaks a torque limit) is the executor's shortfall, not the path's:
-    // no other path or margin mends it.
+    // An executed motion that does not end at the grasp (or breaks a torque
+    // limit), or that is clear and still fails, is the executor's shortfall,
+    // not the path's: no other path or margin mends it. Only a motion that
+    // tracked the plan to the grasp but came too close is re-planned.
     bool executor_falls_short = false;
     for (std::size_t start_index = 0; !result && !executor_falls_short && remaining() > 0.0; ++start_index) {
       if (start_index == transfers.size()) {
@@ -563,7 +564,10 @@ class Planner {
             result = std::move(executed_);
             break;
           }
-          if (plan.execution.clearance.clear) {
+          const bool tracked = plan.execution.final_position_error <= options_.execution.position_tolerance &&
+                               plan.execution.final_angle_error <= options_.execution.angle_tolerance &&
+                               plan.execution.limits_respected;
+          if (plan.execution.clearance.clear || !tracked) {
             executor_falls_short = true;
             break;
           }
