@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <stdexcept>
 
@@ -573,14 +574,20 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
     if (free_base && j >= 1) out.jacobian.block<1, 3>(row, phiColumn(j)) += d_deps * so3::rightJacobian(ws.phi[j]);
   };
 
-  // ---- clearance (rows of grid point j are its own)
+  // ---- clearance: the rows of one instant (a grid point or an extra
+  // instant), its categories' minima at joints q and drift phi, where phi
+  // is sum_k weight_k phi_{j_k} over the grid points listed in `drift`.
   const int categories = static_cast<int>(categories_.size());
-  auto clearanceRows = [&](Worker& worker, int j) {
-    const CollisionModel& cm = j > pre_index_ ? *data_.grasp_collision : *data_.collision;
-    const BasePose pose = basePose(worker.base, j);
+  struct DriftWeight {
+    int grid_point;
+    double weight;
+  };
+  auto clearanceRowsAt = [&](Worker& worker, const CollisionModel& cm, const VecX& q, const Vec3& phi,
+                             const BSplineWeights& weights, int first_row, std::initializer_list<DriftWeight> drift) {
+    const BasePose pose = basePoseAt(worker.base, q, phi);
     const ClearanceResult result = clearance(cm, worker.collision, pose.q_full);
     for (int c = 0; c < categories; ++c) {
-      const int row = first_clearance_ + (j - 1) * categories + c;
+      const int row = first_row + c;
       const PairDistance& pd = result.category(categories_[c]);
       if (pd.pair < 0) {
         out.g[row] = kNoPair;
@@ -590,10 +597,18 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
       if (!derivatives) continue;
       const VecX g = distanceGradient(cm, worker.collision, pd);
       const Vec3 g_v = g.head<3>(), g_w = g.segment<3>(3);
-      const Eigen::RowVectorXd d_dq = g.tail(nj_).transpose() + g_v.transpose() * pose.dp_dq;
-      const Eigen::RowVector3d d_deps = g_w.transpose() + g_v.transpose() * pose.dp_deps;
-      addRow(row, j, d_dq, d_deps);
+      const MatX d_dq = g.tail(nj_).transpose() + g_v.transpose() * pose.dp_dq;
+      scatter(weights, &d_dq, nullptr, nullptr, out.jacobian.row(row));
+      if (!free_base) continue;
+      const Eigen::RowVector3d d_dphi = (g_w.transpose() + g_v.transpose() * pose.dp_deps) * so3::rightJacobian(phi);
+      for (const DriftWeight& d : drift)
+        if (d.grid_point >= 1) out.jacobian.block<1, 3>(row, phiColumn(d.grid_point)) += d.weight * d_dphi;
     }
+  };
+  auto clearanceRows = [&](Worker& worker, int j) {
+    const CollisionModel& cm = j > pre_index_ ? *data_.grasp_collision : *data_.collision;
+    clearanceRowsAt(worker, cm, ws.q[j], ws.phi[j], ws.grid_weights[j], first_clearance_ + (j - 1) * categories,
+                    {{j, 1.0}});
   };
 
   // ---- tool terms (rows of grid point j are its own)
@@ -648,10 +663,9 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
     if (j > pre_index_ && j < grid_) toolRows(worker, j, first_approach_ + (j - pre_index_ - 1) * 5 * goals, true, false);
   });
 
-  // ---- clearance at the extra instants
+  // ---- clearance at the extra instants (the drift interpolated)
   const int extras = static_cast<int>(settings_.extra_clearance_times.size());
   parallelFor(extras, threads, [&](int e, int worker_index) {
-    Worker& worker = *ws.workers[worker_index];
     const double t = settings_.extra_clearance_times[e];
     const int j = extraInterval(e);
     const double s = std::clamp(t / dt - j, 0.0, 1.0);
@@ -659,26 +673,8 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
     sample(ws.extra_weights[e], q, qd, nullptr);
     const Vec3 phi = (1.0 - s) * ws.phi[j] + s * ws.phi[j + 1];
     const CollisionModel& cm = t > preGraspTime() ? *data_.grasp_collision : *data_.collision;
-    const BasePose pose = basePoseAt(worker.base, q, phi);
-    const ClearanceResult result = clearance(cm, worker.collision, pose.q_full);
-    for (int c = 0; c < categories; ++c) {
-      const int row = first_extra_ + e * categories + c;
-      const PairDistance& pd = result.category(categories_[c]);
-      if (pd.pair < 0) {
-        out.g[row] = kNoPair;
-        continue;
-      }
-      out.g[row] = pd.distance;
-      if (!derivatives) continue;
-      const VecX g = distanceGradient(cm, worker.collision, pd);
-      const Vec3 g_v = g.head<3>(), g_w = g.segment<3>(3);
-      const MatX d_dq = g.tail(nj_).transpose() + g_v.transpose() * pose.dp_dq;
-      scatter(ws.extra_weights[e], &d_dq, nullptr, nullptr, out.jacobian.row(row));
-      if (!free_base) continue;
-      const Eigen::RowVector3d d_dphi = (g_w.transpose() + g_v.transpose() * pose.dp_deps) * so3::rightJacobian(phi);
-      if (j >= 1) out.jacobian.block<1, 3>(row, phiColumn(j)) += (1.0 - s) * d_dphi;
-      out.jacobian.block<1, 3>(row, phiColumn(j + 1)) += s * d_dphi;
-    }
+    clearanceRowsAt(*ws.workers[worker_index], cm, q, phi, ws.extra_weights[e], first_extra_ + e * categories,
+                    {{j, 1.0 - s}, {j + 1, s}});
   });
 
   // ---- rates (linear): the derivative's control points
