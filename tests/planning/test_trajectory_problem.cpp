@@ -59,14 +59,20 @@ VecX perturbedPoint(TrajectoryProblem& problem, const Model& model, unsigned see
 
 class Derivatives : public ::testing::TestWithParam<BaseMode> {};
 
-TEST_P(Derivatives, EveryTermMatchesCentralDifferences) {
-  Fixture f;
+// A small problem: 10 control points over 20 s, 2 grid points per interval.
+TrajectoryProblemSettings smallProblem(BaseMode mode) {
   TrajectoryProblemSettings settings;
-  settings.base_mode = GetParam();
+  settings.base_mode = mode;
   settings.duration = 20.0;
   settings.control_points = 10;
   settings.subsamples = 2;
   settings.approach_intervals = 2;
+  return settings;
+}
+
+TEST_P(Derivatives, EveryTermMatchesCentralDifferences) {
+  Fixture f;
+  TrajectoryProblemSettings settings = smallProblem(GetParam());
   // Refinement rows between grid points (the drift interpolated), before
   // and after the pre-grasp.
   settings.extra_clearance_times = {3.3, 7.1, 12.9, 18.7};
@@ -97,12 +103,7 @@ INSTANTIATE_TEST_SUITE_P(BaseModes, Derivatives, ::testing::Values(BaseMode::Fre
 // derivatives are the same bits for any thread count.
 TEST_P(Derivatives, EvaluationDoesNotDependOnTheThreadCount) {
   Fixture f;
-  TrajectoryProblemSettings settings;
-  settings.base_mode = GetParam();
-  settings.duration = 20.0;
-  settings.control_points = 10;
-  settings.subsamples = 2;
-  settings.approach_intervals = 2;
+  TrajectoryProblemSettings settings = smallProblem(GetParam());
   settings.extra_clearance_times = {5.5, 17.25};
   TrajectoryProblem serial(f.data(), settings);
   const VecX x = perturbedPoint(serial, f.model, 5);
