@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 namespace srw {
 namespace {
@@ -79,9 +81,18 @@ void checkOutputFile(const std::string& path, const std::string& option) {
 
 void abandonPendingOutputs() {
   pendingMutex().lock();  // never unlocked: no commit may follow
+  // The other threads (and a plotting child process) keep running while
+  // this removes their staging: a file created between remove_all's listing
+  // and its rmdir leaves the directory behind (seen: srtune killed while
+  // writing its plots). So until it is gone, for up to a second; once it
+  // is, nothing can create a file in it again.
   for (const std::string& path : pendingPaths()) {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+      if (!fs::exists(fs::symlink_status(path, ignored))) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
   }
   pendingPaths().clear();
 }
