@@ -484,17 +484,20 @@ class Planner {
 
     // Warm starts, in a fixed order, until one gives a verified plan: the
     // sampled path; joint-space straight to the pre-grasp where that is
-    // clear; a second sampled path (another seed, derived from this one).
+    // clear (unless the sampled path is that already); a second sampled path
+    // (another seed, derived from this one).
     // Each is solved once and, when its result is feasible but falls short
     // of the margin in the continuous or executed check, once more from its
     // result (twice at most) with clearance rows added at the instants where
     // the checked motion came closest (between the grid points, where the
-    // NLP did not look); an executed motion that strays from the plan
-    // raises the margin by how far it came inside (at most 3 cm).
+    // NLP did not look); an executed motion that reached the grasp but came
+    // too close also raises the margin by how far (at most 3 cm).
     std::vector<std::vector<VecX>> transfers{plan.sampled_path};
     {
       CollisionChecker checker(*full_, placement_.R_IB, placement_.c_I, planning_margin_, options_.resolution);
-      if (checker.isMotionValid(start_, plan.pregrasp_joints)) transfers.push_back({start_, plan.pregrasp_joints});
+      const bool sampled_is_straight = plan.sampled_path.size() == 2;
+      if (!sampled_is_straight && checker.isMotionValid(start_, plan.pregrasp_joints))
+        transfers.push_back({start_, plan.pregrasp_joints});
     }
     std::unique_ptr<JointPath> result;
     // An executed motion that does not end at the grasp (or breaks a torque
