@@ -92,7 +92,6 @@ class Planner {
         options_(options),
         data_(model),
         base_(model),
-        began_(Clock::now()),
         deadline_(options.time_budget) {
     if (start.u.size() != model.nv || start.q.size() != model.nq)
       throw std::invalid_argument("planCapture: the start state does not fit the robot");
@@ -151,7 +150,7 @@ class Planner {
     plan.start_joints = start_;
     plan.base_mode = options_.base_mode;
     if (checkStart(plan) && checkHandles(plan) && findGoals(plan) && sample(plan)) optimizeAndVerify(plan);
-    plan.times.total = secondsSince(began_);
+    plan.times.total = deadline_.elapsed();
     return plan;
   }
 
@@ -730,8 +729,7 @@ class Planner {
   const CapturePlannerOptions& options_;
   Data data_;
   BaseMotionData base_;
-  Clock::time_point began_;
-  Deadline deadline_;  // the whole call's: every stage polls it
+  Deadline deadline_;  // the whole call's (started with it): every stage polls it
   JointBounds bounds_;
   VecX rate_limit_, acceleration_limit_, torque_limit_;
   VecX start_q_, start_;
