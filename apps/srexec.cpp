@@ -112,27 +112,31 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
 
   if (!quiet) {
     std::printf("srexec: %s: %s after %.3f s simulated (%.3f s wall, real-time factor %.0f)\n", scenario.name.c_str(),
-                statusName(result.status), result.end_time, result.wall_time, result.real_time_factor);
+                statusName(result.status), result.end_time, result.cost.wall_time, result.cost.real_time_factor);
     if (!result.message.empty()) std::printf("srexec: %s\n", result.message.c_str());
     double peak_base = 0.0, peak_joint = 0.0;
-    for (std::size_t i = 0; i < result.actuators.size(); ++i)
-      (i < 3 ? peak_base : peak_joint) = std::max(i < 3 ? peak_base : peak_joint, result.actuators[i].peak_applied);
-    std::printf("srexec: final error max %.3e rad (attitude %.3e, joints %.3e): %s %.1e rad", result.max_final_error,
-                result.max_final_attitude_error, result.max_final_joint_error,
-                result.converged ? "converged below" : "NOT below", scenario.analysis.precision);
-    if (result.converged) std::printf(" from t = %.3f s on", result.precision_time);
+    for (std::size_t i = 0; i < result.torques.actuators.size(); ++i)
+      (i < 3 ? peak_base : peak_joint) =
+          std::max(i < 3 ? peak_base : peak_joint, result.torques.actuators[i].peak_applied);
+    std::printf("srexec: final error max %.3e rad (attitude %.3e, joints %.3e): %s %.1e rad",
+                result.tracking.max_final_error, result.tracking.max_final_attitude_error,
+                result.tracking.max_final_joint_error, result.tracking.converged ? "converged below" : "NOT below",
+                scenario.analysis.precision);
+    if (result.tracking.converged) std::printf(" from t = %.3f s on", result.tracking.precision_time);
     std::printf("%s\n", scenario.controller.attitude_control ? "" : " (free base: attitude not controlled)");
-    std::printf("srexec: settling time (%.1e rad band) %.3f s; peak torque base %.3f N m, joints %.3f N m; limits %s; "
-                "saturated %.1f%% of the time; applied-torque sign changes %d\n",
-                scenario.analysis.settling_band, result.settling_time, peak_base, peak_joint,
-                result.limits_respected ? "respected" : "EXCEEDED", 100.0 * result.saturated_fraction,
-                result.sign_changes);
+    std::printf(
+        "srexec: settling time (%.1e rad band) %.3f s; peak torque base %.3f N m, joints %.3f N m; limits %s; "
+        "saturated %.1f%% of the time; applied-torque sign changes %d\n",
+        scenario.analysis.settling_band, result.tracking.settling_time, peak_base, peak_joint,
+        result.torques.limits_respected ? "respected" : "EXCEEDED", 100.0 * result.torques.saturated_fraction,
+        result.torques.sign_changes);
     if (scenario.controller.shaping.enabled)
-      std::printf("srexec: command shaping: the law tracked the time-optimal command for %.0f%% of the torque "
-                  "limits (%.3f s); errors are from the set-point\n",
-                  100.0 * scenario.controller.shaping.torque_fraction, result.command_duration);
+      std::printf(
+          "srexec: command shaping: the law tracked the time-optimal command for %.0f%% of the torque "
+          "limits (%.3f s); errors are from the set-point\n",
+          100.0 * scenario.controller.shaping.torque_fraction, result.command.duration);
     std::printf("srexec: momentum drift: linear %.2e kg m/s, angular balance %.2e kg m^2/s\n",
-                result.linear_momentum_drift, result.angular_momentum_drift);
+                result.momentum.linear_drift, result.momentum.angular_balance_drift);
     std::printf("srexec: results in %s/ (history.csv, summary.json%s)\n", output_dir.c_str(),
                 plotted ? ", plots *.png" : "");
     if (plotted)

@@ -178,13 +178,14 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
     std::printf(" (%.1f s simulated, real-time factor %.1f)\n", scenario.settings.duration, result.real_time_factor);
     if (!result.message.empty()) std::printf("srexec: %s\n", result.message.c_str());
     if (approach)
-      std::printf("srexec: approach along %s: tracking %s, error %.2e rad at the closing; grasps closed at t = %.2f s "
-                  "(%s), largest tool-handle gap %.2e m\n",
-                  scenario.approach->scenario_file.c_str(), statusName(approach->run.status),
-                  approach->run.max_final_error, capture_time, approach->trigger.c_str(),
-                  result.capture.position_gap.empty()
-                      ? 0.0
-                      : *std::max_element(result.capture.position_gap.begin(), result.capture.position_gap.end()));
+      std::printf(
+          "srexec: approach along %s: tracking %s, error %.2e rad at the closing; grasps closed at t = %.2f s "
+          "(%s), largest tool-handle gap %.2e m\n",
+          scenario.approach->scenario_file.c_str(), statusName(approach->run.status),
+          approach->run.tracking.max_final_error, capture_time, approach->trigger.c_str(),
+          result.capture.position_gap.empty()
+              ? 0.0
+              : *std::max_element(result.capture.position_gap.begin(), result.capture.position_gap.end()));
     std::printf("srexec: capture at t = %.2f s: target rate %.3f deg/s, closing speed up to %.3f m/s, energy lost "
                 "%.4g J, momentum change %.1e kg m/s, %.1e kg m^2/s\n",
                 capture_time, at_capture.w_IT_T.norm() * 180.0 / M_PI,

@@ -173,13 +173,14 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
     std::printf("srtune: %s: %s (%d evaluations in %.1f s, %.1f per second%s)\n", scenario.name.c_str(),
                 tuningStatusName(result.status), result.total_evaluations, result.search_wall_time,
                 result.total_evaluations / result.search_wall_time, result.budget_limited ? ", budget-limited" : "");
-    std::printf("srtune: settling time (%.1e rad band): initial %.3f s -> tuned %.3f s; final error %.2e rad (%s %.1e)\n",
-                scenario.analysis.settling_band, result.initial_settling_time, result.tuned_settling_time,
-                result.tuned_runs.empty() ? kNotANumber : result.tuned_runs.front().max_final_error,
-                result.tuned_converged ? "below" : "NOT below", scenario.analysis.precision);
+    std::printf(
+        "srtune: settling time (%.1e rad band): initial %.3f s -> tuned %.3f s; final error %.2e rad (%s %.1e)\n",
+        scenario.analysis.settling_band, result.initial_settling_time, result.tuned_settling_time,
+        result.tuned_runs.empty() ? kNotANumber : result.tuned_runs.front().tracking.max_final_error,
+        result.tuned_converged ? "below" : "NOT below", scenario.analysis.precision);
     if (result.tuned_shaping.enabled && !result.tuned_runs.empty())
       std::printf("srtune: command shaping: torque fraction %.3f, command %.3f s\n",
-                  result.tuned_shaping.torque_fraction, result.tuned_runs.front().command_duration);
+                  result.tuned_shaping.torque_fraction, result.tuned_runs.front().command.duration);
     if (bounds.per_axis.available)
       std::printf("srtune: physical limit: per-axis figure %.3f s (%s); tuned / figure = %.2f; base axes' momentum "
                   "bound %.3f s; tuned / bound = %.2f\n",

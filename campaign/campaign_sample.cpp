@@ -255,18 +255,19 @@ json runSample(const Campaign& campaign, int index, SampleDetails* details) {
                                     campaign.planner.resolution, {}, execution);
       }
       double peak_joint = 0.0, peak_base = 0.0;
-      for (std::size_t a = 0; a < result.actuators.size(); ++a)
-        (a < 3 ? peak_base : peak_joint) = std::max(a < 3 ? peak_base : peak_joint, result.actuators[a].peak_applied);
+      for (std::size_t a = 0; a < result.torques.actuators.size(); ++a)
+        (a < 3 ? peak_base : peak_joint) =
+            std::max(a < 3 ? peak_base : peak_joint, result.torques.actuators[a].peak_applied);
       figures["executed_min_clearance_m"] = number(check.clearance.overall_minimum);
       figures["final_position_error_m"] = target ? number(check.final_position_error) : json(nullptr);
       figures["final_angle_error_rad"] = target ? number(check.final_angle_error) : json(nullptr);
       figures["final_drift_rad"] = number(check.final_drift);
-      figures["settling_time_s"] = number(result.settling_time);
+      figures["settling_time_s"] = number(result.tracking.settling_time);
       figures["peak_joint_torque_Nm"] = peak_joint;
       figures["peak_base_torque_Nm"] = peak_base;
       figures["peak_tracking_error_rad"] = number(check.peak_tracking_error);
-      figures["saturated_fraction"] = result.saturated_fraction;
-      figures["sign_changes"] = result.sign_changes;
+      figures["saturated_fraction"] = result.torques.saturated_fraction;
+      figures["sign_changes"] = result.torques.sign_changes;
       record["execution"] = {{"status", statusName(result.status)}, {"message", result.message},
                              {"problem", check.problem}};
       if (result.status != SimulationResult::Status::Completed) {
@@ -278,15 +279,16 @@ json runSample(const Campaign& campaign, int index, SampleDetails* details) {
           fail("grasp", "ends " + std::to_string(check.final_position_error * 1e3) + " mm and " +
                             std::to_string(check.final_angle_error * 180.0 / 3.14159265358979323846) +
                             " deg from a grasp frame");
-        if (!result.limits_respected) fail("torque_limits", "an applied torque exceeds its limit");
+        if (!result.torques.limits_respected) fail("torque_limits", "an applied torque exceeds its limit");
         if (peak_joint > campaign.criteria.max_peak_joint_torque)
           fail("peak_joint_torque", std::to_string(peak_joint) + " N m");
         if (!(check.final_drift <= campaign.criteria.max_base_drift))
           fail("base_drift", std::to_string(check.final_drift) + " rad");
         if (std::isfinite(campaign.criteria.max_settling_time) &&
-            !(result.settling_time <= campaign.criteria.max_settling_time))
-          fail("settling", std::isnan(result.settling_time) ? std::string("never settles in the band")
-                                                             : std::to_string(result.settling_time) + " s");
+            !(result.tracking.settling_time <= campaign.criteria.max_settling_time))
+          fail("settling", std::isnan(result.tracking.settling_time)
+                               ? std::string("never settles in the band")
+                               : std::to_string(result.tracking.settling_time) + " s");
       }
       if (details) {
         details->scenario = std::move(scenario);

@@ -8,6 +8,8 @@ add_library(srw_control
   reference.cpp
   command_shaping.cpp
   simulation.cpp
+  closed_loop_stepper.cpp
+  run_monitor.cpp
   scenario.cpp
   execution_report.cpp
   cooperative_detumble.cpp

@@ -219,15 +219,15 @@ nlohmann::json captureSummaryJson(const CaptureScenario& scenario, const Capture
     a["closing"] = approach->trigger;
     a["within_tolerances"] = approach->within_tolerances;
     a["tracking_status"] = statusName(approach->run.status);
-    a["final_tracking_error_rad"] = approach->run.max_final_error;
+    a["final_tracking_error_rad"] = approach->run.tracking.max_final_error;
     a["peak_base_torque_N_m"] = 0.0;
     a["peak_joint_torque_N_m"] = 0.0;
-    for (std::size_t i = 0; i < approach->run.actuators.size(); ++i) {
+    for (std::size_t i = 0; i < approach->run.torques.actuators.size(); ++i) {
       const char* key = i < 3 ? "peak_base_torque_N_m" : "peak_joint_torque_N_m";
-      a[key] = std::max(a[key].get<double>(), approach->run.actuators[i].peak_applied);
+      a[key] = std::max(a[key].get<double>(), approach->run.torques.actuators[i].peak_applied);
     }
-    a["limits_respected"] = approach->run.limits_respected;
-    a["wall_time_s"] = approach->run.wall_time;
+    a["limits_respected"] = approach->run.torques.limits_respected;
+    a["wall_time_s"] = approach->run.cost.wall_time;
     j["approach"] = a;
   }
   nlohmann::json capture;
@@ -341,8 +341,8 @@ ApproachResult runApproach(const ClosedChainModel& model, const FreeBodyState& t
 
   RunOptions options;
   options.progress = progress;
-  options.monitor = [&](double t, const ConstVectorRef& q_robot, const ConstVectorRef& u_robot, const VecX& applied,
-                        const Vec3& angular_impulse) {
+  options.on_control_instant = [&](double t, const ConstVectorRef& q_robot, const ConstVectorRef& u_robot,
+                                   const VecX& applied, const Vec3& angular_impulse) {
     if (t > target_time) {
       target = torqueFreeMotion(model.target, target, t - target_time).state;
       target_time = t;
@@ -388,12 +388,13 @@ ApproachResult runApproach(const ClosedChainModel& model, const FreeBodyState& t
   };
   Scenario run = approach.scenario;
   result.run = simulate(robot, run, options);
-  if (result.run.final_q.size() != robot.nq || !result.run.final_q.allFinite() || !result.run.final_u.allFinite())
+  if (result.run.final_state.q.size() != robot.nq || !result.run.final_state.q.allFinite() ||
+      !result.run.final_state.u.allFinite())
     throw std::runtime_error("runApproach: the approach run ended without a finite state (" + result.run.message +
                              ")");
   result.capture_time = result.run.end_time;
   result.within_tolerances = within;
-  result.trigger = scheduled ? "scheduled" : result.run.stopped_by_monitor ? "tolerances" : "deadline";
+  result.trigger = scheduled ? "scheduled" : result.run.stopped_on_request ? "tolerances" : "deadline";
   result.q = q;
   result.u = u;
   return result;

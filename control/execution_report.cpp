@@ -134,7 +134,7 @@ std::string historyCsv(const Model& model, const SimulationResult& result) {
 
 nlohmann::json summaryJson(const Model& model, const Scenario& scenario, const SimulationResult& result) {
   json coordinates = json::array();
-  for (const CoordinateSummary& c : result.coordinates)
+  for (const CoordinateSummary& c : result.tracking.coordinates)
     coordinates.push_back({{"name", c.name},
                            {"initial_error_rad", number(c.initial_error)},
                            {"final_error_rad", number(c.final_error)},
@@ -143,8 +143,8 @@ nlohmann::json summaryJson(const Model& model, const Scenario& scenario, const S
   json actuators = json::array();
   double peak_base = 0.0, peak_joint = 0.0;
   int sign_changes_raw = 0;
-  for (std::size_t i = 0; i < result.actuators.size(); ++i) {
-    const ActuatorSummary& a = result.actuators[i];
+  for (std::size_t i = 0; i < result.torques.actuators.size(); ++i) {
+    const ActuatorSummary& a = result.torques.actuators[i];
     actuators.push_back({{"name", a.name},
                          {"limit_Nm", number(a.limit)},
                          {"peak_commanded_Nm", number(a.peak_commanded)},
@@ -186,47 +186,49 @@ nlohmann::json summaryJson(const Model& model, const Scenario& scenario, const S
         {"precision_rad", scenario.analysis.precision},
         {"sign_change_deadband_Nm", scenario.analysis.sign_change_deadband}}},
       {"end_time_s", result.end_time},
-      {"converged", result.converged},
-      {"max_final_error_rad", number(result.max_final_error)},
-      {"max_final_attitude_error_rad", number(result.max_final_attitude_error)},
-      {"max_final_joint_error_rad", number(result.max_final_joint_error)},
-      {"settling_time_s", number(result.settling_time)},
-      {"precision_reached_s", number(result.precision_time)},
-      {"command_duration_s", number(result.command_duration)},
-      {"command_peak_torque_fraction", number(result.command_peak_torque_fraction)},
-      {"limits_respected", result.limits_respected},
+      {"converged", result.tracking.converged},
+      {"max_final_error_rad", number(result.tracking.max_final_error)},
+      {"max_final_attitude_error_rad", number(result.tracking.max_final_attitude_error)},
+      {"max_final_joint_error_rad", number(result.tracking.max_final_joint_error)},
+      {"settling_time_s", number(result.tracking.settling_time)},
+      {"precision_reached_s", number(result.tracking.precision_time)},
+      {"command_duration_s", number(result.command.duration)},
+      {"command_peak_torque_fraction", number(result.command.peak_torque_fraction)},
+      {"limits_respected", result.torques.limits_respected},
       {"peak_base_torque_Nm", peak_base},
       {"peak_joint_torque_Nm", peak_joint},
-      {"saturated_fraction", result.saturated_fraction},
-      {"sign_changes", result.sign_changes},
+      {"saturated_fraction", result.torques.saturated_fraction},
+      {"sign_changes", result.torques.sign_changes},
       {"sign_changes_raw", sign_changes_raw},
-      {"error_integral_rad_s", result.error_integral},
-      {"time_weighted_error_integral_rad_s2", result.time_weighted_error_integral},
+      {"error_integral_rad_s", result.tracking.error_integral},
+      {"time_weighted_error_integral_rad_s2", result.tracking.time_weighted_error_integral},
       {"lyapunov",
-       {{"V_initial", result.V_initial},
-        {"V_final", result.V_final},
-        {"steps", result.V_steps},
-        {"increasing_steps", result.V_increasing_steps},
-        {"increasing_unsaturated_steps", result.V_increasing_unsaturated_steps},
-        {"max_increase", result.V_max_increase},
-        {"max_relative_increase", result.V_max_relative_increase},
-        {"note", "V = 1/2 s^T K s between consecutive control instants; non-increasing on the control model "
-                 "(unsaturated), deviations here come from the plant/model mismatch, the hold and saturation"}}},
+       {{"V_initial", result.lyapunov.initial_value},
+        {"V_final", result.lyapunov.final_value},
+        {"steps", result.lyapunov.steps},
+        {"increasing_steps", result.lyapunov.increasing_steps},
+        {"increasing_unsaturated_steps", result.lyapunov.increasing_unsaturated_steps},
+        {"max_increase", result.lyapunov.max_increase},
+        {"max_relative_increase", result.lyapunov.max_relative_increase},
+        {"note",
+         "V = 1/2 s^T K s between consecutive control instants; non-increasing on the control model "
+         "(unsaturated), deviations here come from the plant/model mismatch, the hold and saturation"}}},
       {"momentum",
-       {{"linear_drift_kg_m_s", full ? number(result.linear_momentum_drift) : json(nullptr)},
-        {"angular_balance_drift_kg_m2_s", full ? number(result.angular_momentum_drift) : json(nullptr)},
-        {"linear_initial_kg_m_s", vector3(result.linear_momentum_initial)},
-        {"angular_initial_kg_m2_s", vector3(result.angular_momentum_initial)},
-        {"angular_final_kg_m2_s", vector3(result.angular_momentum_final)},
-        {"note", "linear drift = max |P(t) - P(0)| (no force on the base); angular balance drift = "
-                 "max |L(t) - L(0) - integral R_IB T_B dt| (L about the system centre of mass, inertial)"}}},
-      {"wall_time_s", result.wall_time},
-      {"real_time_factor", number(result.real_time_factor)},
-      {"rhs_evaluations", result.rhs_evaluations},
-      {"integrator_steps", result.integrator_steps},
-      {"rejected_steps", result.rejected_steps},
-      {"control_updates", result.control_updates},
-      {"model_updates", result.model_updates},
+       {{"linear_drift_kg_m_s", full ? number(result.momentum.linear_drift) : json(nullptr)},
+        {"angular_balance_drift_kg_m2_s", full ? number(result.momentum.angular_balance_drift) : json(nullptr)},
+        {"linear_initial_kg_m_s", vector3(result.momentum.linear_initial)},
+        {"angular_initial_kg_m2_s", vector3(result.momentum.angular_initial)},
+        {"angular_final_kg_m2_s", vector3(result.momentum.angular_final)},
+        {"note",
+         "linear drift = max |P(t) - P(0)| (no force on the base); angular balance drift = "
+         "max |L(t) - L(0) - integral R_IB T_B dt| (L about the system centre of mass, inertial)"}}},
+      {"wall_time_s", result.cost.wall_time},
+      {"real_time_factor", number(result.cost.real_time_factor)},
+      {"rhs_evaluations", result.cost.rhs_evaluations},
+      {"integrator_steps", result.cost.integrator_steps},
+      {"rejected_steps", result.cost.rejected_steps},
+      {"control_updates", result.cost.control_updates},
+      {"model_updates", result.cost.model_updates},
       {"coordinates", coordinates},
       {"actuators", actuators},
       {"flags", runQualityFlags(scenario, result)},
@@ -238,7 +240,7 @@ std::vector<std::string> runQualityFlags(const Scenario& scenario, const Simulat
   std::vector<std::string> flags;
   const double seconds = std::max(result.end_time, 1e-300);
   char text[256];
-  for (const ActuatorSummary& a : result.actuators) {
+  for (const ActuatorSummary& a : result.torques.actuators) {
     const double rate = a.sign_changes / seconds;
     if (rate > kChatterSignChangesPerSecond) {
       std::snprintf(text, sizeof text, "chatter: %s changed sign %d times in %.3g s (%.3g per second, limit %.3g)",
@@ -252,9 +254,9 @@ std::vector<std::string> runQualityFlags(const Scenario& scenario, const Simulat
   const bool attitude_free = !scenario.controller.attitude_control;
   const CoordinateSummary* initial = nullptr;
   const CoordinateSummary* final = nullptr;
-  for (std::size_t i = 0; i < result.coordinates.size(); ++i) {
+  for (std::size_t i = 0; i < result.tracking.coordinates.size(); ++i) {
     if (attitude_free && i < 3) continue;  // reported only, not controlled
-    const CoordinateSummary& c = result.coordinates[i];
+    const CoordinateSummary& c = result.tracking.coordinates[i];
     if (!initial || c.initial_error > initial->initial_error) initial = &c;
     if (!final || !(c.final_error <= final->final_error)) final = &c;
   }

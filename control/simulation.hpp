@@ -5,6 +5,9 @@
 /// computed on the fly. No files: srexec writes them, the gain tuner calls
 /// this hundreds of times.
 ///
+/// The loop itself is ClosedLoopStepper (closed_loop_stepper.hpp), the
+/// figures RunMonitor (run_monitor.hpp); simulate() composes the two.
+///
 /// Loop. The controller runs at control instants t_k = k * period: it reads
 /// Theta, Theta_dot from the plant's state, recomputes the control mass
 /// matrix Mc when the model update interval has elapsed (frozen in between),
@@ -165,6 +168,19 @@ struct ProjectedCost {
 };
 ProjectedCost projectedCost(const Scenario& scenario);
 
+/// The interval between control instants [s]: the control period, or with a
+/// continuous law (period 0) the bookkeeping interval (the RK4 step, or the
+/// output interval for Dormand-Prince).
+double controlInterval(const Scenario& scenario);
+
+/// How a run ended. Expected outcomes of a closed loop, not errors.
+enum class RunStatus {
+  Completed,         ///< reached the duration (or an on_control_instant stop)
+  AttitudeSingular,  ///< the base attitude reached the Euler-angle singularity (pitch +-90 deg)
+  IntegratorFailed,  ///< Dormand-Prince could not meet its tolerances
+  Diverged,          ///< the state became non-finite
+};
+
 /// Options of one call that do not change the physics.
 struct RunOptions {
   bool record_history = true;
@@ -184,7 +200,7 @@ struct RunOptions {
   /// (the capture scenario's grasp closing when the tools reach their handles).
   std::function<bool(double time, const ConstVectorRef& q, const ConstVectorRef& u, const VecX& applied,
                      const Vec3& angular_impulse)>
-      monitor;
+      on_control_instant;
 };
 
 /// One recorded instant (a control instant, every output interval).
@@ -220,65 +236,98 @@ struct ActuatorSummary {
   int sign_changes_raw = 0;       ///< every strict sign change
 };
 
-struct SimulationResult {
-  enum class Status { Completed, AttitudeSingular, IntegratorFailed, Diverged };
-  Status status = Status::Completed;
-  std::string message;
-  double end_time = 0.0;  ///< [s]
-  bool stopped_by_monitor = false;  ///< RunOptions::monitor ended the run at end_time
-  /// Full plant: the robot's state (q, u) at end_time, for a phase that
-  /// continues from it (empty for the control-model plant).
-  VecX final_q, final_u;
-
-  std::vector<HistorySample> history;
+/// How well Theta followed the scenario's objective (run_monitor.hpp gives
+/// the definitions). "Controlled": every coordinate, or the joints only when
+/// the base attitude is free (its errors are then reported, not judged).
+struct TrackingSummary {
   std::vector<CoordinateSummary> coordinates;  ///< Theta order
-  std::vector<ActuatorSummary> actuators;      ///< [T_B x, y, z; joints]
-
-  // Over the controlled coordinates (a free base's attitude is reported only).
-  bool converged = false;       ///< completed and every final |e| < precision
-  double max_final_error = 0.0; ///< [rad]
-  double max_final_attitude_error = 0.0;
-  double max_final_joint_error = 0.0;
-  double settling_time = kNotANumber;   ///< max over coordinates [s]; NaN if one never settles
-  double precision_time = kNotANumber;  ///< from when on every |e_i| <= precision [s]; NaN: not by the end
-  bool limits_respected = true; ///< every applied |T| <= its limit
-  int sign_changes = 0;         ///< total over actuators, dead band applied
-  double saturated_fraction = 0.0;  ///< of the control intervals with any actuator saturated
-  /// Integral of sum_i |e_i| dt and of t sum_i |e_i| dt over the controlled
-  /// coordinates (trapezoidal at the control instants; smooth tuning surrogates).
+  bool converged = false;        ///< completed and every controlled final |e| < precision
+  double max_final_error = 0.0;  ///< [rad], controlled coordinates
+  double max_final_attitude_error = 0.0;  ///< [rad], all three attitude angles
+  double max_final_joint_error = 0.0;     ///< [rad]
+  double settling_time = kNotANumber;   ///< max over controlled coordinates [s]; NaN if one never settles
+  double precision_time = kNotANumber;  ///< from when on every controlled |e_i| <= precision [s]; NaN: not by the end
+  /// Integral of sum_i |e_i| dt [rad s] and of t sum_i |e_i| dt [rad s^2]
+  /// over the controlled coordinates (trapezoidal at the control instants;
+  /// smooth tuning surrogates).
   double error_integral = 0.0, time_weighted_error_integral = 0.0;
+};
 
-  // Lyapunov function on this plant, between consecutive control instants.
-  double V_initial = 0.0, V_final = 0.0;
-  double V_max_increase = 0.0;           ///< largest V_k+1 - V_k
-  double V_max_relative_increase = 0.0;  ///< largest (V_k+1 - V_k) / V_k
-  int V_increasing_steps = 0;            ///< intervals where V grew
-  int V_increasing_unsaturated_steps = 0;///< ... with no actuator saturated
-  int V_steps = 0;
+/// The actuators' side: [T_B x, y, z; joints].
+struct TorqueSummary {
+  std::vector<ActuatorSummary> actuators;
+  bool limits_respected = true;     ///< every applied |T| <= its limit
+  int sign_changes = 0;             ///< total over actuators, dead band applied
+  double saturated_fraction = 0.0;  ///< of the control intervals with any actuator saturated
+};
 
-  // Conservation (full plant).
-  double linear_momentum_drift = kNotANumber;      ///< max |P(t) - P(0)| [kg m/s]
-  double angular_momentum_drift = kNotANumber;     ///< max |L(t) - L(0) - J(t)| [kg m^2/s]
-  Vec3 linear_momentum_initial = Vec3::Constant(kNotANumber), angular_momentum_initial = Vec3::Constant(kNotANumber);
-  Vec3 angular_momentum_final = Vec3::Constant(kNotANumber);
+/// The law's Lyapunov function V = 1/2 s^T K s on this plant, between
+/// consecutive control instants.
+struct LyapunovSummary {
+  double initial_value = 0.0, final_value = 0.0;
+  double max_increase = 0.0;           ///< largest V_k+1 - V_k
+  double max_relative_increase = 0.0;  ///< largest (V_k+1 - V_k) / V_k
+  int increasing_steps = 0;            ///< intervals where V grew
+  int increasing_unsaturated_steps = 0;///< ... with no actuator saturated at their start
+  int steps = 0;                       ///< intervals compared
+};
 
-  // Command shaping (NaN when off).
-  double command_duration = kNotANumber;             ///< [s] of the shaped command
-  double command_peak_torque_fraction = kNotANumber; ///< its feed-forward's peak share of the limits
+/// Conservation on the full plant (NaN for the control model or without
+/// RunOptions::conservation_checks): no force acts on the base, so P is
+/// constant, and L (about the system centre of mass) changes only by the
+/// external angular impulse J of the base torque. Frame I.
+struct MomentumSummary {
+  double linear_drift = kNotANumber;           ///< max |P(t) - P(0)| [kg m/s]
+  double angular_balance_drift = kNotANumber;  ///< max |L(t) - L(0) - J(t)| [kg m^2/s]
+  Vec3 linear_initial = Vec3::Constant(kNotANumber);   ///< P(0) [kg m/s]
+  Vec3 angular_initial = Vec3::Constant(kNotANumber);  ///< L(0) [kg m^2/s]
+  Vec3 angular_final = Vec3::Constant(kNotANumber);    ///< L at end_time [kg m^2/s]
+};
 
-  double wall_time = 0.0;          ///< [s]
-  double real_time_factor = 0.0;   ///< simulated / wall
+/// The shaped command (command_shaping.hpp); NaN when shaping is off.
+struct ShapedCommandSummary {
+  double duration = kNotANumber;             ///< [s]
+  double peak_torque_fraction = kNotANumber; ///< its feed-forward's peak share of the limits
+};
+
+/// What the run cost.
+struct RunCost {
+  double wall_time = 0.0;         ///< [s]
+  double real_time_factor = 0.0;  ///< simulated / wall
   long rhs_evaluations = 0;
   long integrator_steps = 0;
-  long rejected_steps = 0;
+  long rejected_steps = 0;        ///< Dormand-Prince only
   long control_updates = 0;
   long model_updates = 0;
 };
 
-const char* statusName(SimulationResult::Status status);
+/// One closed-loop run: how it ended, where the plant was, and what the
+/// RunMonitor measured, by theme.
+struct SimulationResult {
+  using Status = RunStatus;
+  Status status = Status::Completed;
+  std::string message;              ///< why it ended early ("" when completed)
+  double end_time = 0.0;            ///< [s], the last control instant reached
+  bool stopped_on_request = false;  ///< RunOptions::on_control_instant ended the run at end_time
+  /// Full plant: the robot's state (q, u) at end_time, for a phase that
+  /// continues from it (empty for the control-model plant).
+  RobotState final_state;
 
-/// Runs the closed loop. Misuse (an invalid scenario) throws
-/// std::invalid_argument; what happens in the run is the result's status.
+  TrackingSummary tracking;
+  TorqueSummary torques;
+  LyapunovSummary lyapunov;
+  MomentumSummary momentum;
+  ShapedCommandSummary command;
+  RunCost cost;
+  std::vector<HistorySample> history;  ///< every output interval, and the last instant
+};
+
+const char* statusName(RunStatus status);
+
+/// Runs the closed loop: a ClosedLoopStepper (closed_loop_stepper.hpp)
+/// advanced period by period from t = 0 to the duration, watched by a
+/// RunMonitor (run_monitor.hpp). Misuse (an invalid scenario) throws
+/// ScenarioError; what happens in the run is the result's status.
 SimulationResult simulate(const Model& model, const Scenario& scenario, const RunOptions& options = {});
 
 /// Names of the actuators: base_torque_x/y/z, then each joint's body name.

@@ -63,11 +63,12 @@ ExecutionCheck checkExecutedMotion(const Model& model, const SimulationResult& r
   ExecutionCheck check;
   check.run = true;
   check.status = statusName(result.status);
-  check.wall_time = result.wall_time;
-  check.limits_respected = result.limits_respected;
-  for (const ActuatorSummary& a : result.actuators) {
-    if (&a - result.actuators.data() < 3) check.peak_base_torque = std::max(check.peak_base_torque, a.peak_applied);
-    else check.peak_joint_torque = std::max(check.peak_joint_torque, a.peak_applied);
+  check.wall_time = result.cost.wall_time;
+  check.limits_respected = result.torques.limits_respected;
+  const std::vector<ActuatorSummary>& actuators = result.torques.actuators;
+  for (std::size_t i = 0; i < actuators.size(); ++i) {
+    double& peak = i < 3 ? check.peak_base_torque : check.peak_joint_torque;
+    peak = std::max(peak, actuators[i].peak_applied);
   }
   TrajectorySamples& executed = check.executed;
   for (const HistorySample& h : result.history) {

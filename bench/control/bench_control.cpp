@@ -32,9 +32,9 @@ void runScenario(benchmark::State& state, const Scenario& scenario, bool history
   bool converged = true;
   for (auto _ : state) {
     const SimulationResult result = simulate(paper().model, scenario, options);
-    evaluations += result.rhs_evaluations;
-    converged = converged && result.converged;
-    benchmark::DoNotOptimize(result.max_final_error);
+    evaluations += result.cost.rhs_evaluations;
+    converged = converged && result.tracking.converged;
+    benchmark::DoNotOptimize(result.tracking.max_final_error);
   }
   const double iterations = static_cast<double>(state.iterations());
   state.counters["real_time_factor"] =

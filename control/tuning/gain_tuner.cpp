@@ -323,8 +323,8 @@ std::vector<SimulationResult> fullRuns(const Model& model, const Scenario& scena
 double worstSettling(const std::vector<SimulationResult>& runs) {
   double worst = 0.0;
   for (const SimulationResult& r : runs) {
-    if (std::isnan(r.settling_time)) return kNotANumber;
-    worst = std::max(worst, r.settling_time);
+    if (std::isnan(r.tracking.settling_time)) return kNotANumber;
+    worst = std::max(worst, r.tracking.settling_time);
   }
   return worst;
 }
@@ -464,8 +464,8 @@ TuningResult tuneGains(const Model& model, const Scenario& input, const TuningSe
   result.tuned_converged = true;
   result.tuned_limits_respected = true;
   for (const SimulationResult& r : result.tuned_runs) {
-    result.tuned_converged = result.tuned_converged && r.converged;
-    result.tuned_limits_respected = result.tuned_limits_respected && r.limits_respected;
+    result.tuned_converged = result.tuned_converged && r.tracking.converged;
+    result.tuned_limits_respected = result.tuned_limits_respected && r.torques.limits_respected;
   }
   if (std::isnan(result.tuned_settling_time)) {
     result.message = "the best gains found do not settle within the scenario's duration";

@@ -16,12 +16,6 @@ constexpr double kSoftMaxRate = 10.0;  // beta [1/s]
 constexpr double kOvershootPenalty = 10.0;  // [s] per unit of relative excess
 constexpr double kChatterPenalty = 0.5;     // [s] per excess sign change
 
-double controlInterval(const Scenario& scenario) {
-  if (scenario.controller.period > 0.0) return scenario.controller.period;
-  return scenario.simulation.integrator == IntegratorKind::RungeKutta4 ? scenario.simulation.step
-                                                                        : scenario.simulation.output_interval;
-}
-
 double logistic(double z) { return z >= 0.0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z)); }
 
 // The figures of one run (one case).
@@ -76,11 +70,12 @@ GainEvaluation measureRun(const Model& model, const TuningProblem& problem, cons
       e.overshoot = std::max(e.overshoot, worst / scale);
     }
   }
-  for (const ActuatorSummary& a : result.actuators) e.max_sign_changes = std::max(e.max_sign_changes, a.sign_changes);
-  e.max_final_error = result.max_final_error;
-  e.saturated_fraction = result.saturated_fraction;
-  e.settling_time = result.settling_time;
-  e.settled = !std::isnan(result.settling_time);
+  for (const ActuatorSummary& a : result.torques.actuators)
+    e.max_sign_changes = std::max(e.max_sign_changes, a.sign_changes);
+  e.max_final_error = result.tracking.max_final_error;
+  e.saturated_fraction = result.torques.saturated_fraction;
+  e.settling_time = result.tracking.settling_time;
+  e.settled = !std::isnan(result.tracking.settling_time);
 
   const double overshoot_scale = std::max(problem.overshoot_limit, 0.05);
   const double chatter_scale = std::max(problem.chatter_limit, 1);
@@ -89,7 +84,7 @@ GainEvaluation measureRun(const Model& model, const TuningProblem& problem, cons
   e.feasible = e.settled && e.overshoot_violation <= 0.0 && e.chatter_violation <= 0.0;
 
   e.objective = e.soft_settling_time;
-  if (!e.settled) e.objective += horizon + std::log(std::max(1.0, result.max_final_error / band));
+  if (!e.settled) e.objective += horizon + std::log(std::max(1.0, result.tracking.max_final_error / band));
   e.penalty = kOvershootPenalty * std::max(0.0, e.overshoot - problem.overshoot_limit) / overshoot_scale +
               kChatterPenalty * std::max(0, e.max_sign_changes - problem.chatter_limit);
   return e;

@@ -39,33 +39,33 @@ json runJson(const SimulationResult& run) {
   json peak = json::object();
   double peak_base = 0.0, peak_joint = 0.0;
   int worst_sign_changes = 0;
-  for (std::size_t i = 0; i < run.actuators.size(); ++i) {
-    const ActuatorSummary& a = run.actuators[i];
+  for (std::size_t i = 0; i < run.torques.actuators.size(); ++i) {
+    const ActuatorSummary& a = run.torques.actuators[i];
     peak[a.name] = number(a.peak_applied);
     (i < 3 ? peak_base : peak_joint) = std::max(i < 3 ? peak_base : peak_joint, a.peak_applied);
     worst_sign_changes = std::max(worst_sign_changes, a.sign_changes);
   }
   std::string slowest;
   double slowest_time = -1.0;
-  for (const CoordinateSummary& c : run.coordinates)
+  for (const CoordinateSummary& c : run.tracking.coordinates)
     if (std::isnan(c.settling_time) || c.settling_time > slowest_time) {
       slowest = c.name;
       slowest_time = std::isnan(c.settling_time) ? INFINITY : c.settling_time;
     }
   return json{{"status", statusName(run.status)},
-              {"settling_time_s", number(run.settling_time)},
+              {"settling_time_s", number(run.tracking.settling_time)},
               {"slowest_coordinate", slowest},
-              {"max_final_error_rad", number(run.max_final_error)},
-              {"converged", run.converged},
-              {"precision_time_s", number(run.precision_time)},
-              {"limits_respected", run.limits_respected},
+              {"max_final_error_rad", number(run.tracking.max_final_error)},
+              {"converged", run.tracking.converged},
+              {"precision_time_s", number(run.tracking.precision_time)},
+              {"limits_respected", run.torques.limits_respected},
               {"peak_torque_base_Nm", number(peak_base)},
               {"peak_torque_joints_Nm", number(peak_joint)},
               {"peak_torques_Nm", peak},
-              {"saturated_fraction", number(run.saturated_fraction)},
-              {"sign_changes_total", run.sign_changes},
+              {"saturated_fraction", number(run.torques.saturated_fraction)},
+              {"sign_changes_total", run.torques.sign_changes},
               {"sign_changes_max_per_actuator", worst_sign_changes},
-              {"V_increasing_steps", run.V_increasing_steps}};
+              {"V_increasing_steps", run.lyapunov.increasing_steps}};
 }
 
 json evaluationJson(const GainEvaluation& e) {
@@ -87,11 +87,12 @@ json sideJson(const std::vector<SimulationResult>& runs, const GainEvaluation& e
   out["overshoot_fraction"] = number(evaluation.overshoot);
   out["within_horizon"] = evaluationJson(evaluation);
   out["gains"] = gainsJson(gains);
-  out["shaping"] = shaping.enabled ? json{{"torque_fraction", shaping.torque_fraction},
-                                          {"intervals", shaping.intervals},
-                                          {"command_duration_s",
-                                           runs.empty() ? json(nullptr) : number(runs.front().command_duration)}}
-                                   : json("none");
+  out["shaping"] =
+      shaping.enabled
+          ? json{{"torque_fraction", shaping.torque_fraction},
+                 {"intervals", shaping.intervals},
+                 {"command_duration_s", runs.empty() ? json(nullptr) : number(runs.front().command.duration)}}
+          : json("none");
   return out;
 }
 
@@ -157,11 +158,12 @@ nlohmann::json tuningReportJson(const Model& model, const Scenario& scenario, co
   json cases = json::array();
   for (std::size_t c = 0; c < result.cases.size(); ++c) {
     json entry = {{"name", result.cases[c].name}};
-    if (c < result.initial_runs.size()) entry["initial_settling_time_s"] = number(result.initial_runs[c].settling_time);
+    if (c < result.initial_runs.size())
+      entry["initial_settling_time_s"] = number(result.initial_runs[c].tracking.settling_time);
     if (c < result.tuned_runs.size()) {
-      entry["tuned_settling_time_s"] = number(result.tuned_runs[c].settling_time);
-      entry["tuned_max_final_error_rad"] = number(result.tuned_runs[c].max_final_error);
-      entry["tuned_converged"] = result.tuned_runs[c].converged;
+      entry["tuned_settling_time_s"] = number(result.tuned_runs[c].tracking.settling_time);
+      entry["tuned_max_final_error_rad"] = number(result.tuned_runs[c].tracking.max_final_error);
+      entry["tuned_converged"] = result.tuned_runs[c].tracking.converged;
     }
     cases.push_back(entry);
   }

@@ -79,7 +79,7 @@ TEST(ControlModelPlant, LyapunovFunctionNeverIncreasesAndMatchesItsClosedForm) {
     worst_relative = std::max(worst_relative, std::abs(result.history[i].V - V) / V);
   }
   EXPECT_LT(worst_relative, 1e-9);
-  EXPECT_EQ(result.V_increasing_steps, 0);
+  EXPECT_EQ(result.lyapunov.increasing_steps, 0);
   RecordProperty("V_closed_form_worst_relative_deviation", scientific(worst_relative));
 }
 
@@ -112,7 +112,7 @@ TEST(ControlModelPlant, StartedOnTheTrajectoryStaysOnIt) {
   const SimulationResult result = simulate(loaded.model, scenario);
   ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
   double worst = 0.0;
-  for (const CoordinateSummary& c : result.coordinates) worst = std::max(worst, c.peak_error);
+  for (const CoordinateSummary& c : result.tracking.coordinates) worst = std::max(worst, c.peak_error);
   EXPECT_LT(worst, 1e-9);
   // The reference did move: the arms deploy by up to 55 deg.
   double moved = 0.0;
@@ -125,11 +125,11 @@ TEST(ControlModelPlant, StartedOnTheTrajectoryStaysOnIt) {
 TEST(PaperScenario, ConvergesBelowOneNanoradianWithinTheLimitsWithoutChatter) {
   const SimulationResult result = simulate(paper().model, paper().scenario);
   ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
-  EXPECT_TRUE(result.converged);
-  EXPECT_LT(result.max_final_error, 1e-9);
-  EXPECT_TRUE(result.limits_respected);
+  EXPECT_TRUE(result.tracking.converged);
+  EXPECT_LT(result.tracking.max_final_error, 1e-9);
+  EXPECT_TRUE(result.torques.limits_respected);
   bool any_saturated = false;
-  for (const ActuatorSummary& a : result.actuators) {
+  for (const ActuatorSummary& a : result.torques.actuators) {
     EXPECT_LE(a.peak_applied, a.limit) << a.name;
     any_saturated = any_saturated || a.saturated_fraction > 0.0;
     // Chatter would flip the sign every few periods (thousands of changes);
@@ -142,20 +142,20 @@ TEST(PaperScenario, ConvergesBelowOneNanoradianWithinTheLimitsWithoutChatter) {
       ASSERT_LE(std::abs(sample.applied[i]), paper().scenario.controller.limits.torque[i]);
   // No force on the base: linear momentum stays zero; angular momentum
   // changes exactly by the base torque's impulse.
-  EXPECT_LT(result.linear_momentum_drift, 1e-6);   // kg m/s (3810 kg moving at ~0.05 m/s)
-  EXPECT_LT(result.angular_momentum_drift, 1e-6);  // kg m^2/s (impulse ~ 100 kg m^2/s)
+  EXPECT_LT(result.momentum.linear_drift, 1e-6);           // kg m/s (3810 kg moving at ~0.05 m/s)
+  EXPECT_LT(result.momentum.angular_balance_drift, 1e-6);  // kg m^2/s (impulse ~ 100 kg m^2/s)
   // The figures README.md and control/README.md quote for this run.
   using namespace documented;
-  EXPECT_TRUE(sameTime(result.settling_time, kPaperSettling_s));
-  EXPECT_TRUE(sameTime(result.precision_time, kPaperPrecisionFrom_s));
+  EXPECT_TRUE(sameTime(result.tracking.settling_time, kPaperSettling_s));
+  EXPECT_TRUE(sameTime(result.tracking.precision_time, kPaperPrecisionFrom_s));
   // V non-increasing at every control instant, saturation and all.
-  EXPECT_EQ(result.V_increasing_steps, 0);
+  EXPECT_EQ(result.lyapunov.increasing_steps, 0);
   // The step asks for what no actuator has at t = 0.
   const VecX& first = result.history.front().commanded;
   EXPECT_TRUE(sameRelative(first.head<3>().cwiseAbs().maxCoeff(), kPaperInitialBaseTorque_Nm));
   EXPECT_TRUE(sameRelative(first.tail(first.size() - 3).cwiseAbs().maxCoeff(), kPaperInitialJointTorque_Nm));
-  RecordProperty("sign_changes", result.sign_changes);
-  RecordProperty("V_max_relative_increase", scientific(result.V_max_relative_increase));
+  RecordProperty("sign_changes", result.torques.sign_changes);
+  RecordProperty("V_max_relative_increase", scientific(result.lyapunov.max_relative_increase));
 }
 
 // The paper's third conclusion: the law works unsaturated too.
@@ -163,15 +163,15 @@ TEST(PaperScenario, ConvergesWithTheLimitsRemoved) {
   const LoadedScenario unlimited = loadScenarioFile(SRW_DATA_DIR "/scenarios/paper_unlimited.yaml");
   const SimulationResult result = simulate(unlimited.model, unlimited.scenario);
   ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
-  EXPECT_TRUE(result.converged);
-  EXPECT_LT(result.max_final_error, 1e-9);
-  EXPECT_EQ(result.saturated_fraction, 0.0);
+  EXPECT_TRUE(result.tracking.converged);
+  EXPECT_LT(result.tracking.max_final_error, 1e-9);
+  EXPECT_EQ(result.torques.saturated_fraction, 0.0);
   // A different regime: it uses more than the paper's limits allow.
   const VecX& limits = paper().scenario.controller.limits.torque;
   bool beyond = false;
-  for (int i = 0; i < limits.size(); ++i) beyond = beyond || result.actuators[i].peak_applied > limits[i];
+  for (int i = 0; i < limits.size(); ++i) beyond = beyond || result.torques.actuators[i].peak_applied > limits[i];
   EXPECT_TRUE(beyond);
-  for (const ActuatorSummary& a : result.actuators) EXPECT_LE(a.sign_changes, 3) << a.name;
+  for (const ActuatorSummary& a : result.torques.actuators) EXPECT_LE(a.sign_changes, 3) << a.name;
 }
 
 TEST(PaperScenario, AlternativeModelIntegratorAndUpdateIntervalAgree) {
@@ -192,15 +192,15 @@ TEST(PaperScenario, AlternativeModelIntegratorAndUpdateIntervalAgree) {
   Scenario frozen = base;
   frozen.controller.model_update_interval = 0.1;  // Mc frozen for 20 periods
   const SimulationResult slow_updates = simulate(paper().model, frozen);
-  EXPECT_EQ(slow_updates.model_updates, 61);
-  EXPECT_EQ(reference.model_updates, 1201);
-  EXPECT_LT(slow_updates.max_final_error, 2.0 * reference.max_final_error + 1e-6);
+  EXPECT_EQ(slow_updates.cost.model_updates, 61);
+  EXPECT_EQ(reference.cost.model_updates, 1201);
+  EXPECT_LT(slow_updates.tracking.max_final_error, 2.0 * reference.tracking.max_final_error + 1e-6);
 
   Scenario reduced = paper().scenario;
   reduced.controller.model_kind = ControlModelKind::ZeroLinearMomentum;
   const SimulationResult schur = simulate(paper().model, reduced);
-  EXPECT_TRUE(schur.converged);
-  EXPECT_TRUE(schur.limits_respected);
+  EXPECT_TRUE(schur.tracking.converged);
+  EXPECT_TRUE(schur.torques.limits_respected);
 }
 
 TEST(TrajectoryTracking, TracksTheSmoothDeploymentWithBoundedError) {
@@ -208,12 +208,12 @@ TEST(TrajectoryTracking, TracksTheSmoothDeploymentWithBoundedError) {
   const SimulationResult result = simulate(loaded.model, loaded.scenario);
   ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
   double worst = 0.0;
-  for (const CoordinateSummary& c : result.coordinates) worst = std::max(worst, c.peak_error);
+  for (const CoordinateSummary& c : result.tracking.coordinates) worst = std::max(worst, c.peak_error);
   // The law neglects the nonlinear terms; on the light wrist links they
   // leave a few hundredths of a radian during a 12 s deployment of up to 55 deg.
   EXPECT_LT(worst, 0.06);
-  EXPECT_LT(result.max_final_error, 1e-9);  // 18 s after the reference stopped
-  EXPECT_TRUE(result.limits_respected);
+  EXPECT_LT(result.tracking.max_final_error, 1e-9);  // 18 s after the reference stopped
+  EXPECT_TRUE(result.torques.limits_respected);
   RecordProperty("peak_tracking_error_rad", scientific(worst));
 }
 
@@ -299,7 +299,7 @@ TEST(FreeFloating, AttitudeDriftMatchesMomentumConservation) {
   RecordProperty("attitude_drift_rad", scientific(drift));
   RecordProperty("attitude_prediction_error_rad", scientific((predicted_rpy - simulated_rpy).cwiseAbs().maxCoeff()));
   // The joints are still controlled.
-  EXPECT_LT(result.max_final_joint_error, 1e-3);
+  EXPECT_LT(result.tracking.max_final_joint_error, 1e-3);
 }
 
 TEST(Executor, AttitudeSingularityIsAStatusNotACrash) {
@@ -309,7 +309,7 @@ TEST(Executor, AttitudeSingularityIsAStatusNotACrash) {
       quaternionFromRotation(rotationFromRollPitchYaw(Vec3(0.0, 3.14159265358979323846 / 2, 0.0)));
   const SimulationResult result = simulate(paper().model, scenario);
   EXPECT_EQ(result.status, SimulationResult::Status::AttitudeSingular);
-  EXPECT_FALSE(result.converged);
+  EXPECT_FALSE(result.tracking.converged);
   EXPECT_NE(result.message.find("pitch"), std::string::npos);
 }
 
@@ -322,9 +322,9 @@ TEST(Executor, SummaryWithoutHistoryIsTheSame) {
   const SimulationResult with = simulate(paper().model, scenario);
   EXPECT_TRUE(without.history.empty());
   EXPECT_EQ(with.history.size(), 201u);
-  EXPECT_EQ(without.max_final_error, with.max_final_error);
-  EXPECT_EQ(without.sign_changes, with.sign_changes);
-  EXPECT_EQ(without.V_final, with.V_final);
+  EXPECT_EQ(without.tracking.max_final_error, with.tracking.max_final_error);
+  EXPECT_EQ(without.torques.sign_changes, with.torques.sign_changes);
+  EXPECT_EQ(without.lyapunov.final_value, with.lyapunov.final_value);
 }
 
 TEST(Executor, RejectsAnInvalidScenario) {
@@ -355,10 +355,10 @@ TEST(Executor, SkippingTheConservationBookkeepingChangesNothingButItsFigures) {
     EXPECT_EQ(a.history[k].theta, b.history[k].theta);
     EXPECT_EQ(a.history[k].applied, b.history[k].applied);
   }
-  EXPECT_EQ(a.max_final_error, b.max_final_error);
-  EXPECT_TRUE(std::isfinite(a.linear_momentum_drift));
-  EXPECT_TRUE(std::isnan(b.linear_momentum_drift));
-  EXPECT_TRUE(std::isnan(b.angular_momentum_drift));
+  EXPECT_EQ(a.tracking.max_final_error, b.tracking.max_final_error);
+  EXPECT_TRUE(std::isfinite(a.momentum.linear_drift));
+  EXPECT_TRUE(std::isnan(b.momentum.linear_drift));
+  EXPECT_TRUE(std::isnan(b.momentum.angular_balance_drift));
   EXPECT_TRUE(std::isnan(b.history.back().kinetic_energy));
   EXPECT_TRUE(std::isnan(b.history.back().linear_momentum[0]));
 }

@@ -228,10 +228,10 @@ TEST(CommandShaping, AttitudeTakesTheShortWayRound) {
   scenario.controller.gains = uniformGains(3 + model.nj, 4.0, 4.0);
   const SimulationResult result = simulate(model, scenario);
   ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
-  EXPECT_NEAR(result.coordinates[2].initial_error, 2.0 * kDegree, 1e-12);
-  EXPECT_NEAR(result.command_duration, wrapped.duration(), 1e-12);
-  EXPECT_LE(result.settling_time, wrapped.duration() + 0.05);
-  EXPECT_LT(result.coordinates[2].final_error, 1e-9);
+  EXPECT_NEAR(result.tracking.coordinates[2].initial_error, 2.0 * kDegree, 1e-12);
+  EXPECT_NEAR(result.command.duration, wrapped.duration(), 1e-12);
+  EXPECT_LE(result.tracking.settling_time, wrapped.duration() + 0.05);
+  EXPECT_LT(result.tracking.coordinates[2].final_error, 1e-9);
 }
 
 TEST(CommandShapingClosedLoop, AStartOnTheSetPointIsSettledFromTheStart) {
@@ -242,9 +242,9 @@ TEST(CommandShapingClosedLoop, AStartOnTheSetPointIsSettledFromTheStart) {
   scenario.simulation.duration = 1.0;
   const SimulationResult result = simulate(model, scenario);
   ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
-  EXPECT_EQ(result.command_duration, 0.0);
-  EXPECT_EQ(result.settling_time, 0.0);  // never outside the band
-  EXPECT_LT(result.max_final_error, 1e-9);
+  EXPECT_EQ(result.command.duration, 0.0);
+  EXPECT_EQ(result.tracking.settling_time, 0.0);  // never outside the band
+  EXPECT_LT(result.tracking.max_final_error, 1e-9);
 }
 
 // On the control model as plant the feed-forward is the plant's own inverse
@@ -262,11 +262,11 @@ TEST(CommandShapingClosedLoop, OnTheControlModelTheManoeuvreEndsWithTheCommand) 
   scenario.controller.gains = uniformGains(3 + model.nj, 4.0, 4.0);
   const SimulationResult result = simulate(model, scenario);
   ASSERT_EQ(result.status, SimulationResult::Status::Completed) << result.message;
-  ASSERT_TRUE(std::isfinite(result.command_duration));
-  EXPECT_EQ(result.saturated_fraction, 0.0);
-  EXPECT_TRUE(result.limits_respected);
-  EXPECT_LE(result.settling_time, result.command_duration + 0.05);
-  EXPECT_GE(result.settling_time, result.command_duration - 0.5);
+  ASSERT_TRUE(std::isfinite(result.command.duration));
+  EXPECT_EQ(result.torques.saturated_fraction, 0.0);
+  EXPECT_TRUE(result.torques.limits_respected);
+  EXPECT_LE(result.tracking.settling_time, result.command.duration + 0.05);
+  EXPECT_GE(result.tracking.settling_time, result.command.duration - 0.5);
   double tracking = 0.0;
   for (const HistorySample& sample : result.history)
     tracking = std::max(tracking, (sample.reference - sample.theta).cwiseAbs().maxCoeff());
@@ -278,7 +278,7 @@ TEST(CommandShapingClosedLoop, OnTheControlModelTheManoeuvreEndsWithTheCommand) 
   const HistorySample& first = result.history.front();
   EXPECT_LT((first.reference - start).norm(), 1e-15);
   EXPECT_LT((first.error - (target - start)).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_NEAR(result.coordinates[4].initial_error, 155.24 * kDegree, 1e-12);
+  EXPECT_NEAR(result.tracking.coordinates[4].initial_error, 155.24 * kDegree, 1e-12);
 }
 
 TEST(CommandShapingClosedLoop, ShapingNeedsASetPointAControlledBaseAndLimits) {

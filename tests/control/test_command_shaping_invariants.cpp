@@ -509,9 +509,9 @@ TEST(CommandShapingInvariants, ClosedLoopOnTheFullPlantSettlesWhenTheCommandArri
   const VecX start = startOf(model, scenario), target = targetOf(scenario), delta = deltaOf(start, target);
   const ShapedCommand command = ShapedCommand::build(model, data, scenario.controller.model_kind, start, target,
                                                      scenario.controller.limits, scenario.controller.shaping);
-  ASSERT_TRUE(std::isfinite(result.command_duration));
-  EXPECT_NEAR(result.command_duration, command.duration(), 1e-12 * command.duration());
-  EXPECT_LT(result.command_duration, scenario.simulation.duration);
+  ASSERT_TRUE(std::isfinite(result.command.duration));
+  EXPECT_NEAR(result.command.duration, command.duration(), 1e-12 * command.duration());
+  EXPECT_LT(result.command.duration, scenario.simulation.duration);
   TrackingReference at;
   double reference_mismatch = 0.0;
   for (const HistorySample& sample : result.history) {
@@ -523,14 +523,14 @@ TEST(CommandShapingInvariants, ClosedLoopOnTheFullPlantSettlesWhenTheCommandArri
   // Conservation: no force on the base, angular momentum changes by the
   // base torque's impulse only (RK4 at 5 ms; the same bounds as the paper's
   // unshaped run, whose torques are larger).
-  EXPECT_LT(result.linear_momentum_drift, 1e-6);   // kg m/s
-  EXPECT_LT(result.angular_momentum_drift, 1e-6);  // kg m^2/s
+  EXPECT_LT(result.momentum.linear_drift, 1e-6);           // kg m/s
+  EXPECT_LT(result.momentum.angular_balance_drift, 1e-6);  // kg m^2/s
 
   // Limits. (The feed-forward uses f = 0.8 of them; the feedback, which
   // must absorb the neglected velocity terms, is not guaranteed to fit in
   // the rest: saturated_fraction says how often it did not.)
   const VecX& limits = scenario.controller.limits.torque;
-  EXPECT_TRUE(result.limits_respected);
+  EXPECT_TRUE(result.torques.limits_respected);
   double peak_applied_share = 0.0;
   for (const HistorySample& sample : result.history)
     for (int i = 0; i < n; ++i) {
@@ -539,20 +539,20 @@ TEST(CommandShapingInvariants, ClosedLoopOnTheFullPlantSettlesWhenTheCommandArri
     }
 
   // Convergence.
-  EXPECT_TRUE(result.converged);
-  EXPECT_LT(result.max_final_error, 1e-9);
+  EXPECT_TRUE(result.tracking.converged);
+  EXPECT_LT(result.tracking.max_final_error, 1e-9);
 
   // Settling, read from the recorded history first: the summary's instant
   // (a control instant) lies after the last sample outside the band and no
   // later than the next sample.
   const double band = scenario.analysis.settling_band;
-  ASSERT_TRUE(std::isfinite(result.settling_time));
+  ASSERT_TRUE(std::isfinite(result.tracking.settling_time));
   std::size_t last_outside = 0;
   for (std::size_t k = 0; k < result.history.size(); ++k)
     if (result.history[k].error.cwiseAbs().maxCoeff() > band) last_outside = k;
   ASSERT_LT(last_outside + 1, result.history.size());
-  EXPECT_GT(result.settling_time, result.history[last_outside].time);
-  EXPECT_LE(result.settling_time, result.history[last_outside + 1].time + 1e-12);
+  EXPECT_GT(result.tracking.settling_time, result.history[last_outside].time);
+  EXPECT_LE(result.tracking.settling_time, result.history[last_outside + 1].time + 1e-12);
 
   // Not much before the command arrives. e_i = Delta_i (1 - sigma) +
   // (Theta_d,i - Theta_i); with the tracking error below eps over the last
@@ -578,7 +578,7 @@ TEST(CommandShapingInvariants, ClosedLoopOnTheFullPlantSettlesWhenTheCommandArri
     if (largest * (1.0 - sigma) > band + eps) t_lower = t;
   }
   ASSERT_GE(t_lower, T - window) << "the bracket needs eps over the times it is used at";
-  EXPECT_GE(result.settling_time, t_lower);
+  EXPECT_GE(result.tracking.settling_time, t_lower);
 
   // Not much after. Once the command has arrived the law has no feed-forward
   // and the motion is slow (rates of mrad/s), so the error follows the
@@ -600,25 +600,26 @@ TEST(CommandShapingInvariants, ClosedLoopOnTheFullPlantSettlesWhenTheCommandArri
     for (int i = 0; i < n; ++i)
       if (std::abs((e0[i] + (e_dot0[i] + lambda * e0[i]) * t) * decay) > band) predicted = arrival.time + t;
   }
-  EXPECT_NEAR(result.settling_time, predicted, 0.02);
+  EXPECT_NEAR(result.tracking.settling_time, predicted, 0.02);
   // Which puts it within a tenth of a second of the command's end here.
-  EXPECT_LT(std::abs(result.settling_time - result.command_duration), 0.1);
+  EXPECT_LT(std::abs(result.tracking.settling_time - result.command.duration), 0.1);
 
-  RecordProperty("command_duration_s", scientific(result.command_duration));
-  RecordProperty("settling_time_s", scientific(result.settling_time));
+  RecordProperty("command_duration_s", scientific(result.command.duration));
+  RecordProperty("settling_time_s", scientific(result.tracking.settling_time));
   RecordProperty("settling_bracket_lower_s", scientific(t_lower));
   RecordProperty("settling_predicted_from_arrival_s", scientific(predicted));
-  RecordProperty("settling_minus_command_duration_s", scientific(result.settling_time - result.command_duration));
-  RecordProperty("precision_time_s", scientific(result.precision_time));
+  RecordProperty("settling_minus_command_duration_s",
+                 scientific(result.tracking.settling_time - result.command.duration));
+  RecordProperty("precision_time_s", scientific(result.tracking.precision_time));
   RecordProperty("max_tracking_error_rad", scientific(eps_overall));
   RecordProperty("max_tracking_error_near_arrival_rad", scientific(eps));
   RecordProperty("tracking_error_at_arrival_rad", scientific(e0.cwiseAbs().maxCoeff()));
-  RecordProperty("max_final_error_rad", scientific(result.max_final_error));
-  RecordProperty("linear_momentum_drift", scientific(result.linear_momentum_drift));
-  RecordProperty("angular_momentum_drift", scientific(result.angular_momentum_drift));
-  RecordProperty("saturated_fraction", scientific(result.saturated_fraction));
+  RecordProperty("max_final_error_rad", scientific(result.tracking.max_final_error));
+  RecordProperty("linear_momentum_drift", scientific(result.momentum.linear_drift));
+  RecordProperty("angular_momentum_drift", scientific(result.momentum.angular_balance_drift));
+  RecordProperty("saturated_fraction", scientific(result.torques.saturated_fraction));
   RecordProperty("peak_applied_share_of_limits", scientific(peak_applied_share));
-  RecordProperty("command_peak_torque_fraction", scientific(result.command_peak_torque_fraction));
+  RecordProperty("command_peak_torque_fraction", scientific(result.command.peak_torque_fraction));
 }
 
 }  // namespace

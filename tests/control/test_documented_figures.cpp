@@ -23,7 +23,7 @@ using namespace documented;
 
 int maxSignChangesPerActuator(const SimulationResult& run) {
   int worst = 0;
-  for (const ActuatorSummary& a : run.actuators) worst = std::max(worst, a.sign_changes);
+  for (const ActuatorSummary& a : run.torques.actuators) worst = std::max(worst, a.sign_changes);
   return worst;
 }
 
@@ -39,13 +39,13 @@ TEST(DocumentedFigures, ThePaperLawsGainSweep) {
     scenario.controller.gains = uniformGains(n, row.K, 1.0);
     const SimulationResult run = simulate(model, scenario, options);
     ASSERT_EQ(run.status, SimulationResult::Status::Completed) << run.message;
-    EXPECT_TRUE(sameTime(run.settling_time, row.settling_s)) << "settling";
-    EXPECT_TRUE(sameError(run.max_final_error, row.final_error_rad)) << "final error";
-    EXPECT_EQ(run.converged, row.converged);
-    EXPECT_TRUE(sameFraction(run.saturated_fraction, row.saturated_fraction)) << "saturated";
-    EXPECT_EQ(run.sign_changes, row.sign_changes);
-    EXPECT_EQ(run.V_increasing_steps, row.V_increases);
-    EXPECT_TRUE(run.limits_respected);
+    EXPECT_TRUE(sameTime(run.tracking.settling_time, row.settling_s)) << "settling";
+    EXPECT_TRUE(sameError(run.tracking.max_final_error, row.final_error_rad)) << "final error";
+    EXPECT_EQ(run.tracking.converged, row.converged);
+    EXPECT_TRUE(sameFraction(run.torques.saturated_fraction, row.saturated_fraction)) << "saturated";
+    EXPECT_EQ(run.torques.sign_changes, row.sign_changes);
+    EXPECT_EQ(run.lyapunov.increasing_steps, row.V_increases);
+    EXPECT_TRUE(run.torques.limits_respected);
   }
 }
 
@@ -62,15 +62,15 @@ TEST(DocumentedFigures, TheCommandShapingsTorqueFractionSweep) {
     if (row.torque_fraction > 0.0) scenario.controller.shaping.torque_fraction = row.torque_fraction;
     const SimulationResult run = simulate(tuned.model, scenario, options);
     ASSERT_EQ(run.status, SimulationResult::Status::Completed) << run.message;
-    EXPECT_TRUE(sameTime(run.command_duration, row.command_s)) << "command";
-    EXPECT_TRUE(sameTime(run.settling_time, row.settling_s)) << "settling";
-    EXPECT_TRUE(sameError(run.max_final_error, row.final_error_rad)) << "final error";
-    EXPECT_TRUE(sameFraction(run.saturated_fraction, row.saturated_fraction)) << "saturated";
+    EXPECT_TRUE(sameTime(run.command.duration, row.command_s)) << "command";
+    EXPECT_TRUE(sameTime(run.tracking.settling_time, row.settling_s)) << "settling";
+    EXPECT_TRUE(sameError(run.tracking.max_final_error, row.final_error_rad)) << "final error";
+    EXPECT_TRUE(sameFraction(run.torques.saturated_fraction, row.saturated_fraction)) << "saturated";
     EXPECT_EQ(maxSignChangesPerActuator(run), row.max_sign_changes_per_actuator);
-    EXPECT_TRUE(sameTime(run.precision_time, row.precision_from_s)) << "1e-9 rad from";
-    EXPECT_TRUE(run.limits_respected);
-    if (row.torque_fraction == 0.0) EXPECT_TRUE(sameTime(run.settling_time, kTunedSettling_s));
-    if (row.torque_fraction == 1.0) straight_line_command = run.command_duration;
+    EXPECT_TRUE(sameTime(run.tracking.precision_time, row.precision_from_s)) << "1e-9 rad from";
+    EXPECT_TRUE(run.torques.limits_respected);
+    if (row.torque_fraction == 0.0) EXPECT_TRUE(sameTime(run.tracking.settling_time, kTunedSettling_s));
+    if (row.torque_fraction == 1.0) straight_line_command = run.command.duration;
   }
   // "within 6 % of what the shape allows"
   EXPECT_TRUE(sameRelative(kTunedSettling_s / straight_line_command, kTunedOverStraightLineCommand));
@@ -78,8 +78,8 @@ TEST(DocumentedFigures, TheCommandShapingsTorqueFractionSweep) {
   Scenario step = tuned.scenario;
   step.controller.shaping.enabled = false;
   const SimulationResult unshaped = simulate(tuned.model, step, options);
-  EXPECT_TRUE(sameTime(unshaped.settling_time, kUnshapedSettling_s));
-  EXPECT_TRUE(sameFraction(unshaped.saturated_fraction, kUnshapedSaturatedFraction));
+  EXPECT_TRUE(sameTime(unshaped.tracking.settling_time, kUnshapedSettling_s));
+  EXPECT_TRUE(sameFraction(unshaped.torques.saturated_fraction, kUnshapedSaturatedFraction));
 }
 
 }  // namespace

@@ -38,20 +38,20 @@ TEST(ReportJson, ExecutionSummaryRefusesANonFiniteFigureNamingIt) {
   const testing::TemporaryDirectory dir("report_json");
   const std::string file = (fs::path(dir.path()) / "summary.json").string();
   SimulationResult result;
-  result.settling_time = std::nan("");  // never settled: the summary's own null
+  result.tracking.settling_time = std::nan("");  // never settled: the summary's own null
   writeJsonAtomically(file, summaryJson(loaded.model, loaded.scenario, result));
   const nlohmann::json written = nlohmann::json::parse(testing::readFile(file));
   EXPECT_TRUE(written["settling_time_s"].is_null());
   EXPECT_EQ(written["lyapunov"]["V_initial"], 0.0);
 
-  result.V_initial = kInfinity;  // e.g. a rate of 1e300 in a trajectory knot
+  result.lyapunov.initial_value = kInfinity;  // e.g. a rate of 1e300 in a trajectory knot
   const std::string message =
       refusal([&] { writeJsonAtomically(file, summaryJson(loaded.model, loaded.scenario, result)); });
   EXPECT_NE(message.find("summary.json: lyapunov.V_initial is inf"), std::string::npos) << message;
   EXPECT_EQ(nlohmann::json::parse(testing::readFile(file)), written);  // the earlier file, untouched
 
-  result.V_initial = 0.0;
-  result.wall_time = std::nan("");
+  result.lyapunov.initial_value = 0.0;
+  result.cost.wall_time = std::nan("");
   EXPECT_NE(refusal([&] { writeJsonAtomically(file, summaryJson(loaded.model, loaded.scenario, result)); })
                 .find("wall_time_s"),
             std::string::npos);

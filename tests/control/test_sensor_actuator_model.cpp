@@ -92,8 +92,8 @@ TEST(SensorActuatorModel, MomentumBalanceHoldsWithScaleErrorsAndDelay) {
   // the integral of the scale error times T_B: ~10 N m s here).
   const double impulse = result.history.back().angular_impulse.norm();
   EXPECT_GT(impulse, 1e-2);  // the base torque acted
-  EXPECT_LT(result.angular_momentum_drift, 10.0 * exact.angular_momentum_drift + 1e-9 * impulse);
-  EXPECT_LT(result.linear_momentum_drift, 10.0 * exact.linear_momentum_drift + 1e-12);
+  EXPECT_LT(result.momentum.angular_balance_drift, 10.0 * exact.momentum.angular_balance_drift + 1e-9 * impulse);
+  EXPECT_LT(result.momentum.linear_drift, 10.0 * exact.momentum.linear_drift + 1e-12);
 }
 
 TEST(SensorActuatorModel, NoiseIsReproducibleAndErrorsAreTrue) {

@@ -209,7 +209,7 @@ TEST(GraspSet, AnExecutionThatFallsShortOfThePlanIsCaught) {
   // tools at the end with core's kinematics.
   const SimulationResult run = simulate(robot(), plan.execution_scenario);
   ASSERT_FALSE(run.history.empty());
-  EXPECT_GT(run.max_final_joint_error, 1e-3);
+  EXPECT_GT(run.tracking.max_final_joint_error, 1e-3);
 }
 
 TEST(GraspSet, AFreeBasePlanThatDoesNotReduceTheDriftIsFlagged) {

@@ -56,8 +56,8 @@ TEST(PaperLaw, TunedGainsSettleFasterThanTheDefaultsAndThanTheBestScalarK) {
     RunOptions options;
     options.record_history = false;
     const SimulationResult run = simulate(model, s, options);
-    if (!std::isnan(run.settling_time) && run.settling_time < best_scalar) {
-      best_scalar = run.settling_time;
+    if (!std::isnan(run.tracking.settling_time) && run.tracking.settling_time < best_scalar) {
+      best_scalar = run.tracking.settling_time;
       best_k = k;
     }
   }
@@ -86,17 +86,17 @@ TEST(PaperLaw, TunedGainsSettleFasterThanTheDefaultsAndThanTheBestScalarK) {
   // still the paper's (Lambda = I).
   ASSERT_EQ(result.tuned_runs.size(), 1u);
   const SimulationResult& run = result.tuned_runs.front();
-  EXPECT_TRUE(run.converged);
-  EXPECT_LT(run.max_final_error, 1e-9);
-  EXPECT_TRUE(run.limits_respected);
-  for (const ActuatorSummary& a : run.actuators) EXPECT_LE(a.peak_applied, a.limit);
+  EXPECT_TRUE(run.tracking.converged);
+  EXPECT_LT(run.tracking.max_final_error, 1e-9);
+  EXPECT_TRUE(run.torques.limits_respected);
+  for (const ActuatorSummary& a : run.torques.actuators) EXPECT_LE(a.peak_applied, a.limit);
   EXPECT_EQ((result.tuned_gains.Lambda - MatX::Identity(n, n)).cwiseAbs().maxCoeff(), 0.0);
   // The reported settling time is the executor's own for these gains.
   Scenario check = paper().scenario;
   check.controller.gains = result.tuned_gains;
   RunOptions options;
   options.record_history = false;
-  EXPECT_EQ(simulate(model, check, options).settling_time, result.tuned_settling_time);
+  EXPECT_EQ(simulate(model, check, options).tracking.settling_time, result.tuned_settling_time);
 }
 
 TEST(Tuner, TheSameSeedGivesTheSameGainsAndAnotherSeedAnotherSearch) {
@@ -160,7 +160,7 @@ TEST(Tuner, RobustModeMinimisesTheWorstCaseOverTheInitialConditions) {
   ASSERT_EQ(result.cases.size(), 2u);
   ASSERT_EQ(result.tuned_runs.size(), 2u);
   EXPECT_EQ(result.tuned_settling_time,
-            std::max(result.tuned_runs[0].settling_time, result.tuned_runs[1].settling_time));
+            std::max(result.tuned_runs[0].tracking.settling_time, result.tuned_runs[1].tracking.settling_time));
   // The evaluation of the tuned gains is the worse of the two cases, each
   // evaluated on its own here.
   const TuningProblem both = makeTuningProblem(model, paper().scenario, settings, 12.0);
@@ -192,7 +192,7 @@ TEST(Objective, TheSurrogateTracksTheSettlingTimeAndFailuresStayFinite) {
   s.simulation.duration = 14.0;
   RunOptions options;
   options.record_history = false;
-  EXPECT_EQ(e.settling_time, simulate(model, s, options).settling_time);
+  EXPECT_EQ(e.settling_time, simulate(model, s, options).tracking.settling_time);
   // The soft maximum of smoothed times outside the band: near the true one,
   // above it by at most ln(24) / 10 s plus the band edge's width.
   EXPECT_GT(e.soft_settling_time, e.settling_time - 0.5);
@@ -222,7 +222,7 @@ TEST(Objective, ConstraintsAreMeasuredOnTheRun) {
   s.simulation.duration = 14.0;
   const SimulationResult run = simulate(model, s);
   int worst = 0;
-  for (const ActuatorSummary& a : run.actuators) worst = std::max(worst, a.sign_changes);
+  for (const ActuatorSummary& a : run.torques.actuators) worst = std::max(worst, a.sign_changes);
   EXPECT_EQ(e.max_sign_changes, worst);
   // Overshoot from the run's history: the largest excursion past the target
   // relative to the largest initial joint error (attitude: no overshoot here).

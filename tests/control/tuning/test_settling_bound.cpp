@@ -190,8 +190,9 @@ TEST_P(MomentumBalance, TheBaseTorqueSuppliesTheMomentumDistanceOfTheActualPath)
     EXPECT_NEAR(std::abs(D_path[i]), bound.axes[i].momentum_distance,
                 kPathMomentumDistance * bound.axes[i].momentum_distance);
   }
-  for (int i = 0; i < n; ++i) EXPECT_GE(run.coordinates[i].settling_time, bound.axes[i].time) << bound.axes[i].name;
-  EXPECT_GE(run.settling_time, bound.time);
+  for (int i = 0; i < n; ++i)
+    EXPECT_GE(run.tracking.coordinates[i].settling_time, bound.axes[i].time) << bound.axes[i].name;
+  EXPECT_GE(run.tracking.settling_time, bound.time);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperRuns, MomentumBalance,
