@@ -62,9 +62,12 @@ DetumbleCommand cooperativeDetumble(const ClosedChainModel& model, ClosedChainDa
   const Vec6 relative = targetRelativeTwist(model, data, q, u);
   const Mat3 I_I = target.R_IT * model.target.I_Cm_T * target.R_IT.transpose();
   const Vec3 w_T = target.R_IT * target.w_IT_T;
+  Vec6 acceleration;  // commanded relative acceleration of the target, at Cm, in I
+  acceleration.head<3>() = -gains.k_linear * relative.head<3>();
+  acceleration.tail<3>() = -gains.k_angular * relative.tail<3>();
   Vec6 W;
-  W.head<3>() = -model.target.mass * gains.k_linear * relative.head<3>();
-  W.tail<3>() = -gains.k_angular * (I_I * relative.tail<3>()) + w_T.cross(I_I * w_T);
+  W.head<3>() = model.target.mass * acceleration.head<3>();
+  W.tail<3>() = I_I * acceleration.tail<3>() + w_T.cross(I_I * w_T);
   command.target_wrench = W;
 
   // 2. Distribution with the grasp matrix, plus the chosen squeeze.
@@ -91,12 +94,35 @@ DetumbleCommand cooperativeDetumble(const ClosedChainModel& model, ClosedChainDa
     const Arm& arm = robot.arms[model.welds[i].arm];
     const int n = static_cast<int>(arm.bodies.size());
     const MatX J = toolJacobian(robot, rd, model.welds[i].arm).middleCols(6 + arm.first_joint, n);
-    tau.segment(arm.first_joint, n) += J.transpose() * f.segment<6>(6 * i);
-    // Self-motion damping in the null space of the tool Jacobian.
-    const Eigen::CompleteOrthogonalDecomposition<MatX> cod(J);
-    const MatX null_projector = MatX::Identity(n, n) - cod.pseudoInverse() * J;
+    // Self-motion damping in the dynamically consistent null space of the
+    // tool Jacobian: N^T = 1 - J^T Jbar^T with Jbar = M_a^-1 J^T Lambda_a,
+    // Lambda_a = (J M_a^-1 J^T)^-1, M_a the arm's joint-space inertia. A
+    // torque N^T tau_0 accelerates the self-motion and exerts no wrench at
+    // the tool (Jbar^T N^T = 0). The kinematic projector 1 - J^+ J does
+    // not have that property: on the welded arms its damping torque
+    // reached the target as a wrench ten times the commanded W (28 N m
+    // against 2 N m right after a 10 deg/s capture) and set the slow,
+    // posture-dependent detumble of the first sweep.
+    const MatX M_arm = rd.M.block(6 + arm.first_joint, 6 + arm.first_joint, n, n);
+    const Eigen::LDLT<MatX> arm_inertia(M_arm);
+    const MatX Minv_JT = arm_inertia.solve(J.transpose());
+    const Eigen::CompleteOrthogonalDecomposition<MatX> tool_inertia_inverse(J * Minv_JT);
+    const MatX Lambda_arm = tool_inertia_inverse.pseudoInverse();
+    const MatX Jbar = Minv_JT * Lambda_arm;
+    // The tool's share of the target's commanded relative acceleration
+    // (rigid transport to the grasp point, velocity products left to Q_N):
+    // the arm's own operational-space inertia needs Lambda_a a_i on top of
+    // f_i. Without it the arms' 25 kg links (about 300 kg m^2 reflected at
+    // the target against its 133) soaked up two thirds of the wrench and
+    // the detumble ran at ~0.15 1/s instead of k_w = 0.5 1/s.
+    const Vec3 lever = points[i] - target.p_ICm;
+    Vec6 a_tool;
+    a_tool.tail<3>() = acceleration.tail<3>();
+    a_tool.head<3>() = acceleration.head<3>() + acceleration.tail<3>().cross(lever);
+    tau.segment(arm.first_joint, n) += J.transpose() * (f.segment<6>(6 * i) + Lambda_arm * a_tool);
+    const MatX null_projector_T = MatX::Identity(n, n) - J.transpose() * Jbar.transpose();
     tau.segment(arm.first_joint, n) -=
-        null_projector * (gains.self_motion_damping * u.segment(6 + arm.first_joint, n));
+        null_projector_T * (gains.self_motion_damping * u.segment(6 + arm.first_joint, n));
   }
 
   // 4. The base: the paper's law with the locked captured system's inertia.

@@ -19,10 +19,16 @@
 ///     squeeze of `squeeze_force` N per grasp pointing from each grasp to
 ///     the centre of mass (0: none), projected onto G's null space so that
 ///     it does not change W.
-///  3. Joint torques: tau_i = J_i^T f_i (J_i: arm i's columns of its tool
-///     Jacobian: the torques that make the tool exert f_i), plus the tree's
-///     velocity-product terms at the joints (the dynamics compensation) and a
-///     damping of each arm's self-motion, -(1 - J_i^+ J_i) d_self q_dot_i.
+///  3. Joint torques: tau_i = J_i^T (f_i + Lambda_i a_i) (J_i: arm i's
+///     columns of its tool Jacobian; Lambda_i = (J_i M_i^-1 J_i^T)^-1 the
+///     arm's operational-space inertia at the tool, M_i its joint-space
+///     inertia; a_i the target's commanded relative acceleration
+///     [-k_v v_rel; -k_w w_rel] carried rigidly to the grasp point): the
+///     torques that make the tool exert f_i while the arm itself follows
+///     the target. Plus the tree's velocity-product terms at the joints and
+///     a damping of each arm's self-motion in the dynamically consistent
+///     null space, -(1 - J_i^T Jbar_i^T) d_self q_dot_i with
+///     Jbar_i = M_i^-1 J_i^T Lambda_i, which exerts no wrench at the tool.
 ///  4. Base torque: the paper's law on the base attitude (reference-robot
 ///     digest), with the control model's mass matrix replaced by the locked
 ///     captured system's: e = rpy_d - rpy, e_dot = -E^-1 w_B, s = e_dot + K e,

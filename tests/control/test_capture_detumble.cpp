@@ -8,6 +8,7 @@
 #include <random>
 
 #include "control/capture_detumble.hpp"
+#include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "tests/support/grasped_target.hpp"
 #include "tests/support/reference_robot.hpp"
@@ -52,6 +53,76 @@ TEST(CaptureDetumble, TumblingCubeIsBroughtToRestWithinTheLimits) {
                 100.0 * result.saturated_fraction, result.angular_momentum_drift);
   }
   RecordProperty("detumbled", std::to_string(detumbled) + " of " + std::to_string(rates.size()));
+}
+
+// The net wrench the grasps exert on the target, G w, from the plant's
+// forward dynamics (core/closed_chain.hpp) under generalised force Q.
+Vec6 netGraspWrench(const ClosedChainModel& model, const VecX& q, const VecX& u, const VecX& Q) {
+  ClosedChainData data(model);
+  closedChainForwardDynamics(model, data, q, u, Q);
+  std::vector<Vec3> points;
+  for (int i = 0; i < static_cast<int>(model.welds.size()); ++i)
+    points.push_back(graspFramePose(model, q, i).translation());
+  return graspMatrix(points, targetState(model, q, u).p_ICm) * graspWrenches(model, data);
+}
+
+// Right after a capture, the law's joint torques must make the grasps exert
+// the wrench W it commands on the target (its part beyond the wrench that
+// the velocity-product compensation alone leaves), and its self-motion
+// damping must exert none. Before the arms' operational-space inertia was
+// compensated the realised wrench was 1/3 to 2/3 of W (the detumble ran at
+// ~0.15 1/s for k_w = 0.5 1/s), and the kinematic null-space damping put
+// ~10 |W| on the target.
+TEST(CaptureDetumble, JointTorquesExertTheCommandedWrenchOnTheTarget) {
+  const Model& robot = testing::referenceRobot();
+  std::mt19937 rng(1560);
+  for (double rate_deg : {2.0, 10.0, 30.0}) {
+    const CaptureCase c = captureCase(rate_deg * M_PI / 180.0, rng);
+    const ClosedChainModel model(robot, referenceCube(), c.welds);
+    ClosedChainData data(model);
+    VecX q = c.q, u = c.u;
+    captureImpulse(model, data, q, u);
+    DetumbleLimits none;
+    none.joint_torque = 0.0;
+    none.base_torque.setZero();
+    DetumbleGains gains;
+    const DetumbleCommand command = cooperativeDetumble(model, data, q, u, Vec3::Zero(), gains, none);
+    VecX Q = command.Q;
+    Q.segment<3>(3).setZero();  // the base torque acts on the whole system, not through the grasps
+    // The velocity-product compensation alone, from the tree's own Newton-Euler.
+    Data tree(robot);
+    nonlinearEffects(robot, tree, q.head(robot.nq), u.head(robot.nv));
+    VecX Q_passive = VecX::Zero(model.nv);
+    Q_passive.segment(6, robot.nj) = tree.Q_N.tail(robot.nj);
+    const Vec6 realised = netGraspWrench(model, q, u, Q) - netGraspWrench(model, q, u, Q_passive);
+    const double size = command.target_wrench.norm();
+    EXPECT_GT(size, 0.1 * rate_deg);  // not a vacuous comparison
+    EXPECT_LT((realised - command.target_wrench).norm(), 0.05 * size)
+        << rate_deg << " deg/s: realised " << realised.transpose() << ", commanded "
+        << command.target_wrench.transpose();
+    gains.self_motion_damping = 0.0;
+    VecX Q_undamped = cooperativeDetumble(model, data, q, u, Vec3::Zero(), gains, none).Q;
+    Q_undamped.segment<3>(3).setZero();
+    EXPECT_GT((Q - Q_undamped).norm(), 0.5 * size / 10.0);  // the damping torque is there
+    EXPECT_LT((netGraspWrench(model, q, u, Q) - netGraspWrench(model, q, u, Q_undamped)).norm(), 0.05 * size)
+        << rate_deg << " deg/s";
+  }
+}
+
+// The sweep's 12-40 deg/s tumbles were not detumbled within 60 s before the
+// fix above (the slow mode); 20 deg/s is now within about the time the base
+// attitude loop needs (its 3 deg slew at 100 N m).
+TEST(CaptureDetumble, FastTumbleIsDetumbledWithinTheBaseLoopsTime) {
+  std::mt19937 rng(1550);
+  const CaptureCase c = captureCase(20.0 * M_PI / 180.0, rng);
+  const ClosedChainModel model(testing::referenceRobot(), referenceCube(), c.welds);
+  CaptureDetumbleSettings settings;
+  settings.duration = 40.0;
+  settings.capture_velocity_tolerance = 2.0;
+  const CaptureDetumbleResult result = captureAndDetumble(model, c.q, c.u, settings);
+  EXPECT_EQ(result.status, CaptureDetumbleResult::Status::Detumbled) << result.message;
+  EXPECT_LT(result.detumble_time, 35.0);
+  EXPECT_TRUE(result.limits_respected);
 }
 
 TEST(CaptureDetumble, GraspFarFromItsHandleDoesNotClose) {
