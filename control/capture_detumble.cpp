@@ -49,6 +49,8 @@ CaptureDetumbleResult captureAndDetumble(const ClosedChainModel& model, VecX q, 
     throw std::invalid_argument("captureAndDetumble: duration, period and output_interval must be > 0");
   if (!(settings.closing_interval >= 0.0) || !std::isfinite(settings.closing_interval))
     throw std::invalid_argument("captureAndDetumble: closing_interval must be finite and >= 0");
+  if (!(settings.closing_time > 0.0) || !std::isfinite(settings.closing_time))
+    throw std::invalid_argument("captureAndDetumble: closing_time must be finite and > 0");
   if (static_cast<double>(model.welds.size() > 1 ? model.welds.size() - 1 : 0) * settings.closing_interval >=
       settings.duration)
     throw std::invalid_argument("captureAndDetumble: the last grasp would close after the detumble ends");
@@ -146,8 +148,23 @@ CaptureDetumbleResult captureAndDetumble(const ClosedChainModel& model, VecX q, 
     result.capture.angular_momentum_change =
         std::max(result.capture.angular_momentum_change, record.angular_momentum_change);
     for (int i = first; i < last; ++i) {
-      result.capture.impulse_force.push_back(impulse.impulse.segment<3>(6 * i).norm());
-      result.capture.impulse_torque.push_back(impulse.impulse.segment<3>(6 * i + 3).norm());
+      const Vec6 lambda = impulse.impulse.segment<6>(6 * i);
+      result.capture.impulse_force.push_back(lambda.head<3>().norm());
+      result.capture.impulse_torque.push_back(lambda.tail<3>().norm());
+      // The holding figure: `all` has the robot's kinematics at this posture
+      // (weldKinematics above; the impulse changes u only).
+      const Vec6 mean_wrench = lambda / settings.closing_time;
+      const Arm& arm = robot.arms[model.welds[i].arm];
+      const int joints = static_cast<int>(arm.bodies.size());
+      const VecX tau = toolJacobian(robot, all.robot, model.welds[i].arm).middleCols(6 + arm.first_joint, joints)
+                           .transpose() * mean_wrench;
+      const double peak = joints ? tau.cwiseAbs().maxCoeff() : 0.0;
+      result.capture.closing_force.push_back(mean_wrench.head<3>().norm());
+      result.capture.closing_torque.push_back(mean_wrench.tail<3>().norm());
+      result.capture.closing_joint_torque.push_back(peak);
+      result.capture.peak_closing_joint_torque = std::max(result.capture.peak_closing_joint_torque, peak);
+      if (settings.limits.joint_torque > 0.0 && peak > settings.limits.joint_torque)
+        result.capture.closing_within_limits = false;
     }
     result.capture.closings.push_back(record);
     stage = next;
@@ -265,6 +282,7 @@ CaptureDetumbleResult captureAndDetumble(const ClosedChainModel& model, VecX q, 
       sample.relative_rate = relative.tail<3>().norm();
       sample.relative_speed = relative.head<3>().norm();
       sample.target_rpy = rollPitchYawFromRotation(target.R_IT);
+      sample.X_IT = target.framePose(active.target);
       sample.base_rpy = base_rpy;
       sample.base_torque = Q.segment<3>(3);
       sample.peak_joint_torque = peak_joint;

@@ -46,6 +46,12 @@ struct CaptureDetumbleSettings {
   /// velocity-product compensation only) and the base holds its attitude
   /// of the first closing until the last grasp has closed.
   double closing_interval = 0.0;
+  /// Gripper closing time [s] (> 0) over which the capture impulse is taken
+  /// as delivered, for the holding figure of CaptureReport: the model's
+  /// capture is impulsive (rigid welds), a real gripper's is not, and the
+  /// mean wrench Lambda_k / closing_time it must transmit is what the
+  /// joint torque limit is checked against.
+  double closing_time = 0.1;
 };
 
 /// One recorded instant.
@@ -68,6 +74,7 @@ struct DetumbleSample {
   double kinetic_energy = 0.0;   ///< [J]
   double grasp_gap = 0.0;        ///< before the capture: largest tool-handle distance [m]; 0 after
   VecX q_robot;                  ///< the robot's configuration (size robot.nq), for the 3D view
+  Eigen::Isometry3d X_IT = Eigen::Isometry3d::Identity();  ///< target frame T in I, for the 3D view
 };
 
 /// One closing: the welds closed together at that instant.
@@ -91,6 +98,19 @@ struct CaptureReport {
   std::vector<double> position_gap;    ///< tool-handle distance per weld at closing [m]
   std::vector<double> rotation_gap;    ///< [rad]
   std::vector<double> closing_speed;   ///< |relative linear velocity| per weld [m/s]
+  /// Holding figure (settings.closing_time = dt): the capture impulse of
+  /// weld k, Lambda_k = [p_k; h_k] (linear at the grasp point, angular; N s,
+  /// N m s, in I), spread evenly over dt is the mean grasp wrench
+  /// F_k = Lambda_k / dt; the arm transmits it statically with the joint
+  /// torques tau_k = J_k^T F_k (J_k: the arm's columns of its tool Jacobian
+  /// at the capture posture). The grasp holds within the limits when every
+  /// |tau_k| <= the joint torque limit. A mean, not a peak: a gripper whose
+  /// force rises and falls over dt peaks higher (x2 for a triangle).
+  std::vector<double> closing_force;         ///< |p_k| / dt per weld [N]
+  std::vector<double> closing_torque;        ///< |h_k| / dt per weld [N m]
+  std::vector<double> closing_joint_torque;  ///< max |tau_k| per weld [N m]
+  double peak_closing_joint_torque = 0.0;    ///< over the welds [N m]
+  bool closing_within_limits = true;         ///< peak_closing_joint_torque <= joint limit (no limit: true)
 };
 
 struct CaptureDetumbleResult {

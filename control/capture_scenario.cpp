@@ -99,7 +99,9 @@ LoadedCaptureScenario loadCaptureScenarioFile(const std::string& file_name) {
   }
   CaptureDetumbleSettings& s = scenario.settings;
   const YamlField capture = phases["capture"];
-  capture.allowOnly({"time", "closing_interval", "position_tolerance", "rotation_tolerance_deg", "velocity_tolerance"});
+  capture.allowOnly({"time", "closing_interval", "closing_time", "position_tolerance", "rotation_tolerance_deg",
+                     "velocity_tolerance"});
+  if (auto f = capture.optional("closing_time")) s.closing_time = f->positiveNumber();
   if (auto f = capture.optional("closing_interval")) s.closing_interval = f->nonNegativeNumber();
   if (auto f = capture.optional("time")) {
     if (!scenario.approach)
@@ -241,6 +243,15 @@ nlohmann::json captureSummaryJson(const CaptureScenario& scenario, const Capture
   capture["rotation_gap_rad"] = result.capture.rotation_gap;
   capture["closing_speed_m_s"] = result.capture.closing_speed;
   capture["closing_interval_s"] = scenario.settings.closing_interval;
+  // The holding figure (capture_detumble.hpp, CaptureReport): the impulse
+  // spread over the gripper's closing time and the joint torques that
+  // transmit it, against the joint limit.
+  capture["closing_time_s"] = scenario.settings.closing_time;
+  capture["closing_mean_force_N"] = result.capture.closing_force;
+  capture["closing_mean_torque_N_m"] = result.capture.closing_torque;
+  capture["closing_joint_torque_N_m"] = result.capture.closing_joint_torque;
+  capture["peak_closing_joint_torque_N_m"] = result.capture.peak_closing_joint_torque;
+  capture["closing_within_joint_limits"] = result.capture.closing_within_limits;
   nlohmann::json closings = nlohmann::json::array();
   for (const GraspClosing& c : result.capture.closings)
     closings.push_back({{"time_after_capture_s", c.time},
@@ -372,6 +383,7 @@ ApproachResult runApproach(const ClosedChainModel& model, const FreeBodyState& t
       sample.relative_rate = relative.tail<3>().norm();
       sample.relative_speed = relative.head<3>().norm();
       sample.target_rpy = rollPitchYawFromRotation(target.R_IT);
+      sample.X_IT = target.framePose(model.target);
       sample.base_rpy = rollPitchYawFromRotation(data.robot.R_IL[0]);
       sample.base_torque = applied.head<3>();
       sample.peak_joint_torque = robot.nj ? applied.tail(robot.nj).cwiseAbs().maxCoeff() : 0.0;

@@ -12,6 +12,8 @@
 ///       drift:      {duration: 2.0}             # [s] the target moves freely, robot at rest
 ///       capture:                                # the grasps close at the end of the drift
 ///         closing_interval: 0                   # [s] > 0: one by one, in the handles' order, this far apart
+///         closing_time: 0.1                     # [s] gripper closing time: the impulse spread over it
+///                                               #     is the holding figure of summary.json (capture_detumble.hpp)
 ///         position_tolerance: 0.01              # [m]  tool to handle, every arm
 ///         rotation_tolerance_deg: 1.0           # [deg]
 ///         velocity_tolerance: 0.2               # [m/s and rad/s] relative tool-handle twist

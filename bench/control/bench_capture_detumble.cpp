@@ -4,6 +4,7 @@
 // real_time_factor is simulated time over wall time (the figure).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
 #include "control/capture_detumble.hpp"
@@ -51,6 +52,14 @@ void BM_CaptureDetumbleSweep(benchmark::State& state) {
   state.counters["peak_grasp_N"] = result.peak_grasp_force;
   state.counters["saturated"] = result.saturated_fraction;
   state.counters["final_rate"] = result.final_target_rate;
+  // The holding figure at the default 0.1 s gripper closing time: the joint
+  // torque that transmits the capture impulse spread over it.
+  state.counters["closing_joint_Nm"] = result.capture.peak_closing_joint_torque;
+  state.counters["closing_force_N"] =
+      result.capture.closing_force.empty()
+          ? 0.0
+          : *std::max_element(result.capture.closing_force.begin(), result.capture.closing_force.end());
+  state.counters["closing_held"] = result.capture.closing_within_limits;
 }
 
 }  // namespace

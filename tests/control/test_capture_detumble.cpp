@@ -125,6 +125,67 @@ TEST(CaptureDetumble, FastTumbleIsDetumbledWithinTheBaseLoopsTime) {
   EXPECT_TRUE(result.limits_respected);
 }
 
+// The holding figure (CaptureReport::closing_*) against an independent
+// computation on one grasp: the mean force and torque are the target's own
+// momentum jumps over the closing time (m dv, and I dw less the force's
+// moment about the grasp point), and the joint torques are F . (the tool's
+// twist per unit joint rate) by central finite differences of the tool
+// pose, not the tool Jacobian.
+TEST(CaptureDetumble, ClosingLoadIsTheTargetsMomentumJumpOverTheClosingTime) {
+  const Model& robot = testing::referenceRobot();
+  std::mt19937 rng(1570);
+  const CaptureCase c = captureCase(8.0 * M_PI / 180.0, rng);
+  const ClosedChainModel model(robot, referenceCube(), {c.welds[0]});
+  CaptureDetumbleSettings settings;
+  settings.duration = 0.01;
+  settings.closing_time = 0.25;
+  settings.capture_velocity_tolerance = 2.0;
+  const CaptureDetumbleResult result = captureAndDetumble(model, c.q, c.u, settings);
+  ASSERT_EQ(result.capture.closing_force.size(), 1u);
+
+  ClosedChainData data(model);
+  VecX q = c.q, u = c.u;
+  const FreeBodyState before = targetState(model, q, u);
+  captureImpulse(model, data, q, u);
+  const FreeBodyState after = targetState(model, q, u);
+  const FreeBody& cube = model.target;
+  const Vec3 momentum_jump = cube.mass * (after.v_ICm - before.v_ICm);
+  const Mat3 I_I = before.R_IT * cube.I_Cm_T * before.R_IT.transpose();
+  const Vec3 spin_jump = I_I * (after.R_IT * after.w_IT_T - before.R_IT * before.w_IT_T);
+  const Vec3 p_grasp = graspFramePose(model, q, 0).translation();
+  const Vec3 torque_at_grasp = spin_jump - (p_grasp - before.p_ICm).cross(momentum_jump);
+  const double dt = settings.closing_time;
+  EXPECT_GT(momentum_jump.norm(), 1.0);  // a real capture, not zero against zero
+  EXPECT_NEAR(result.capture.closing_force[0], momentum_jump.norm() / dt, 1e-9 * momentum_jump.norm() / dt);
+  EXPECT_NEAR(result.capture.closing_torque[0], torque_at_grasp.norm() / dt, 1e-8 * (1.0 + spin_jump.norm() / dt));
+
+  // The tool's wrench on the target is (momentum_jump, torque_at_grasp) / dt;
+  // the arm transmits it with tau_j = F . dX_tool/dq_j.
+  const Vec6 F = (Vec6() << momentum_jump, torque_at_grasp).finished() / dt;
+  const Arm& arm = robot.arms[model.welds[0].arm];
+  Data kinematics(robot);
+  double peak = 0.0;
+  const double h = 1e-6;
+  for (int j = 0; j < static_cast<int>(arm.bodies.size()); ++j) {
+    VecX plus = c.q.head(robot.nq), minus = plus;
+    plus[7 + arm.first_joint + j] += h;
+    minus[7 + arm.first_joint + j] -= h;
+    forwardKinematics(robot, kinematics, plus);
+    const Eigen::Isometry3d X_plus = toolPose(robot, kinematics, model.welds[0].arm);
+    forwardKinematics(robot, kinematics, minus);
+    const Eigen::Isometry3d X_minus = toolPose(robot, kinematics, model.welds[0].arm);
+    const Vec3 velocity = (X_plus.translation() - X_minus.translation()) / (2 * h);
+    const Eigen::AngleAxisd turn(X_plus.linear() * X_minus.linear().transpose());
+    const Vec3 spin = turn.angle() * turn.axis() / (2 * h);
+    peak = std::max(peak, std::abs(F.head<3>().dot(velocity) + F.tail<3>().dot(spin)));
+  }
+  std::printf("one grasp, 8 deg/s, dt = %.2f s: mean force %.2f N, torque %.2f N m, peak joint %.3f N m\n", dt,
+              result.capture.closing_force[0], result.capture.closing_torque[0], peak);
+  EXPECT_GT(peak, 0.1);
+  EXPECT_NEAR(result.capture.closing_joint_torque[0], peak, 1e-6 * peak);
+  EXPECT_EQ(result.capture.closing_within_limits, peak <= settings.limits.joint_torque);
+}
+
 TEST(CaptureDetumble, GraspFarFromItsHandleDoesNotClose) {
   const Model& robot = testing::referenceRobot();
   std::mt19937 rng(1541);
