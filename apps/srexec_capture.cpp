@@ -89,6 +89,7 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
       sample.target_rate = sample.relative_rate = state.w_IT_T.norm();
       sample.relative_speed = state.v_ICm.norm();
       sample.target_rpy = rollPitchYawFromRotation(state.R_IT);
+      sample.X_IT = state.framePose(body);
       sample.base_rpy = base_rpy;
       const double mass = model.total_mass + body.mass;
       const Vec3 com = (model.total_mass * robot_momentum.com + body.mass * state.p_ICm) / mass;
@@ -140,22 +141,25 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
                       captureSummaryJson(scenario, result, n, approach ? &*approach : nullptr));
   writeFileAtomically(out.file("scenario.yaml"), readText(scenario_file));
   if (view) {
-    // The view page's world objects are fixed in I, so the target is drawn
-    // at its pose at the capture, where the grasps close, with its grasp
-    // frames there; before the capture and while the detumble turns the
-    // captured system the drawn box is not where the target is (a moving
-    // world object needs the page to carry its pose per frame).
+    // The target's box and grasp frames are given at its pose at the
+    // capture and moved per frame by D = X_IT(t) X_IT(capture)^-1: its free
+    // motion before, carried by the grasps after (the page's clearance is
+    // against the box at the capture pose: scene_view.hpp).
     ConfigurationSamples samples;
+    std::vector<Eigen::Isometry3d> motion;
+    const Eigen::Isometry3d capture_inverse = at_capture.framePose(body).inverse();
     const auto add = [&](const DetumbleSample& s, double offset) {
       if (s.q_robot.size() != model.nq) return;
       samples.time.push_back(s.time + offset);
       samples.q.push_back(s.q_robot);
+      motion.push_back(s.X_IT * capture_inverse);
     };
     for (const DetumbleSample& s : before) add(s, 0.0);
     for (const DetumbleSample& s : result.history) add(s, capture_time);
     if (!samples.q.empty()) {
       ViewScene scene;
-      scene.title = "srexec: " + scenario.name + " (target at its capture pose)";
+      scene.title = "srexec: " + scenario.name;
+      scene.world_motion = std::move(motion);
       Target geometry = target.geometry;
       const Eigen::Isometry3d X_IT_capture = at_capture.framePose(body);
       const Eigen::Isometry3d moved = X_IT_capture * target.geometry.X_IT.inverse();

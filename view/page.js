@@ -70,7 +70,8 @@
   scene.add(headlight.target);
 
   // Bodies from the collision geometry: one group per body, shapes in the
-  // body frame; world objects (the target) fixed in I.
+  // body frame; world objects (the target) in one group that a frame's
+  // world_motion (a rigid displacement in I) moves, fixed without one.
   function material(color) { return new THREE.MeshLambertMaterial({ color: color }); }
   function alongY(mesh, from, to) {  // three's cylinders run along y
     var a = new THREE.Vector3().fromArray(from), b = new THREE.Vector3().fromArray(to);
@@ -85,9 +86,11 @@
     scene.add(g);
     return g;
   });
+  var worldGroup = new THREE.Group();
+  scene.add(worldGroup);
   var objectMaterials = data.objects.map(function (o) {
     var mat = material(o.color);
-    var parent = o.body >= 0 ? bodyGroups[o.body] : scene;
+    var parent = o.body >= 0 ? bodyGroups[o.body] : worldGroup;
     var node;
     if (o.type === 'capsule') {
       node = new THREE.Group();
@@ -119,17 +122,18 @@
   });
 
   // Frames: the inertial frame, and each handle's grasp and pre-grasp frames.
-  function triad(length, pose) {
+  // The handles' frames move with the world objects (the target).
+  function triad(length, pose, parent) {
     var axes = new THREE.AxesHelper(length);
     if (pose) {
       axes.position.fromArray(pose.position);
       axes.quaternion.set(pose.quaternion[1], pose.quaternion[2], pose.quaternion[3], pose.quaternion[0]);
     }
-    scene.add(axes);
+    parent.add(axes);
     return axes;
   }
-  var frameNodes = [triad(data.inertial_axis_length, null)];
-  data.frames.forEach(function (f) { frameNodes.push(triad(f.kind === 'grasp' ? 0.25 : 0.15, f)); });
+  var frameNodes = [triad(data.inertial_axis_length, null, scene)];
+  data.frames.forEach(function (f) { frameNodes.push(triad(f.kind === 'grasp' ? 0.25 : 0.15, f, worldGroup)); });
 
   // Tool traces over the whole history, one line per arm in its colour.
   var frames = data.frames_data;
@@ -167,6 +171,11 @@
       bodyGroups[i].position.set(p[0], p[1], p[2]);
       bodyGroups[i].quaternion.set(p[4], p[5], p[6], p[3]);
     });
+    if (f.world_motion) {
+      var m = f.world_motion;
+      worldGroup.position.set(m[0], m[1], m[2]);
+      worldGroup.quaternion.set(m[4], m[5], m[6], m[3]);
+    }
     data.objects.forEach(function (o, i) {
       var below = colorByClearance && f.clearance[i] !== null && f.clearance[i] < data.margin;
       objectMaterials[i].color.set(below ? red : new THREE.Color(o.color));

@@ -187,6 +187,8 @@ ViewPage viewPage(const Model& model, const ViewScene& scene, const ViewOptions&
     throw std::invalid_argument("srview: times and configurations differ in number");
   for (const VecX& q : samples.q)
     if (q.size() != model.nq) throw std::invalid_argument("srview: a configuration is not of size nq");
+  if (!scene.world_motion.empty() && scene.world_motion.size() != samples.q.size())
+    throw std::invalid_argument("srview: world_motion must have one displacement per sample, or none");
   for (const ViewGrasp& g : scene.grasps)
     if (g.arm < 0 || g.arm >= static_cast<int>(model.arms.size()))
       throw std::invalid_argument("srview: a grasp names no arm of the robot");
@@ -278,6 +280,12 @@ ViewPage viewPage(const Model& model, const ViewScene& scene, const ViewOptions&
       for (const auto& x : quaternion(kin.R_IL[b])) poses.push_back(x);
     }
     f["poses"] = poses;
+    if (!scene.world_motion.empty()) {
+      json motion = json::array();
+      append(motion, scene.world_motion[k].translation());
+      for (const auto& x : quaternion(scene.world_motion[k].linear())) motion.push_back(x);
+      f["world_motion"] = motion;
+    }
     // Every checked pair: each object's clearance and each category's minimum.
     std::fill(object_clearance.begin(), object_clearance.end(), std::numeric_limits<double>::infinity());
     std::array<PairDistance, kPairCategoryCount> closest;

@@ -54,6 +54,14 @@ struct ViewScene {
   ConfigurationSamples samples;           ///< at least one instant (q of size nq)
   std::vector<WorldObject> world;         ///< e.g. the target's box
   std::vector<ViewGrasp> grasps;          ///< at most one per arm
+  /// Empty: the world objects and grasp frames stay where they are given.
+  /// Else one rigid displacement D per sample (in I: the pose at the sample
+  /// is D X, X as given), which moves every world object and grasp frame
+  /// together: a target that drifts and then is carried by the grasp. The
+  /// page gets D per kept frame (`world_motion`: position, quaternion
+  /// w x y z). Clearance and tool errors are computed against the objects
+  /// and grasp frames as given (not moved): say so where it matters.
+  std::vector<Eigen::Isometry3d> world_motion;
   CollisionModelOptions collision_options;
   double margin = 0.02;                   ///< clearance below which bodies turn red [m]
 };

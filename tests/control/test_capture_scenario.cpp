@@ -8,10 +8,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "control/capture_scenario.hpp"
 #include "core/input_error.hpp"
+#include "core/rotation.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
 
@@ -315,6 +318,82 @@ TEST(SrexecCaptureCli, ViewIsWrittenWithTheTargetAndItsGrasps) {
   std::size_t frames = 0;
   for (std::size_t at = page.find("\"poses\""); at != std::string::npos; at = page.find("\"poses\"", at + 1)) ++frames;
   EXPECT_EQ(frames, 56u);
+
+  // The target moves in the page: each frame's world_motion D carries the
+  // box as given (its capture pose) to the target's pose at that instant.
+  const std::string open = "<script type=\"application/json\" id=\"srview-data\">";
+  const std::size_t begin = page.find(open) + open.size();
+  const nlohmann::json data = nlohmann::json::parse(page.substr(begin, page.find("</script>", begin) - begin));
+  const auto pose = [](const nlohmann::json& a, std::size_t at) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Vec3(a[at], a[at + 1], a[at + 2]);
+    X.linear() = Eigen::Quaterniond(a[at + 3], a[at + 4], a[at + 5], a[at + 6]).normalized().toRotationMatrix();
+    return X;
+  };
+  Eigen::Isometry3d box_given = Eigen::Isometry3d::Identity();
+  for (const auto& o : data["objects"])
+    if (o["body"] == -1 && o["type"] == "box")
+      box_given = pose(nlohmann::json::array({o["center"][0], o["center"][1], o["center"][2], o["quaternion"][0],
+                                              o["quaternion"][1], o["quaternion"][2], o["quaternion"][3]}),
+                       0);
+  // Independent: the file's cube (isotropic inertia, centre of mass at the
+  // box centre) drifts as X(t) = (p0 + v t, exp([w_I] t) R0), closed form.
+  const Vec3 p0(3.4, 0.0, 0.0), v(0.005, 0.0, 0.0);
+  const Vec3 w = Vec3(2.0, -1.5, 2.5) * M_PI / 180.0;
+  const auto free_pose = [&](double t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(w.norm() * t, w.normalized()).toRotationMatrix();
+    X.translation() = p0 + v * t;
+    return X;
+  };
+  const double capture = 0.5;
+  EXPECT_LT((box_given.translation() - free_pose(capture).translation()).norm(), 1e-4);
+  // history.csv's target attitude, by time.
+  std::map<long, Mat3> history_attitude;
+  {
+    std::ifstream csv(out + "/history.csv");
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) {
+      std::vector<double> cells;
+      std::stringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::atof(cell.c_str()));
+      history_attitude[std::lround(cells[0] * 1000)] = rotationFromRollPitchYaw(Vec3(cells[5], cells[6], cells[7]));
+    }
+  }
+  int drifting = 0, carried = 0;
+  for (const auto& f : data["frames_data"]) {
+    ASSERT_TRUE(f.contains("world_motion"));
+    const double t = f["time"];
+    const Eigen::Isometry3d box = pose(f["world_motion"], 0) * box_given;
+    if (t < capture - 1e-9) {
+      const Eigen::Isometry3d expected = free_pose(t) * free_pose(capture).inverse() * box_given;
+      EXPECT_LT((box.translation() - expected.translation()).norm(), 1e-4) << "t = " << t;
+      EXPECT_LT(Eigen::AngleAxisd(box.linear() * expected.linear().transpose()).angle(), 1e-4) << "t = " << t;
+      ++drifting;
+    } else {
+      // Carried by the grasp: its attitude is the simulated one, and the
+      // moved grasp frames are where the robot's tools are.
+      const Mat3& R_IT = history_attitude.at(std::lround(t * 1000));
+      const Mat3 expected = R_IT * history_attitude.at(std::lround(capture * 1000)).transpose() * box_given.linear();
+      EXPECT_LT(Eigen::AngleAxisd(box.linear() * expected.transpose()).angle(), 1e-4) << "t = " << t;
+      int arm = 0;
+      for (const auto& g : data["frames"]) {
+        if (g["kind"] != "grasp") continue;
+        const Vec3 grasp = pose(f["world_motion"], 0) *
+                           Vec3(g["position"][0], g["position"][1], g["position"][2]);
+        const Vec3 tool(f["tools"][3 * arm], f["tools"][3 * arm + 1], f["tools"][3 * arm + 2]);
+        EXPECT_LT((grasp - tool).norm(), 1e-4) << "t = " << t << ", arm " << arm;
+        ++arm;
+      }
+      ++carried;
+    }
+  }
+  EXPECT_EQ(drifting, 5);
+  EXPECT_EQ(carried, 51);
+  // The detumble turns the captured target: a fixed box would be wrong.
+  const Eigen::Isometry3d last = pose(data["frames_data"].back()["world_motion"], 0);
+  EXPECT_GT(Eigen::AngleAxisd(last.linear()).angle() + last.translation().norm(), 1e-3);
   // Without --view, no page.
   const std::string plain = dir.file("plain");
   ASSERT_EQ(srexec({kShort, "--output", plain, "--quiet"}).exit_code, 0);
