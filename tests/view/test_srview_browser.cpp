@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -162,7 +163,7 @@ class SrviewBrowser : public ::testing::Test {
   static void TearDownTestSuite() { delete directory_; }
 
   // One chromium run: DOM (status) and screenshot of the page at `hash`.
-  static Rendered render(const std::string& name, const std::string& hash) {
+  static Rendered render(const std::string& name, const std::string& hash, const std::string& page = page_) {
     // Kept for a human to look at (build/tests/view/screenshots/).
     std::filesystem::create_directories(SRW_VIEW_SCREENSHOT_DIR);
     const std::string screenshot = std::string(SRW_VIEW_SCREENSHOT_DIR "/") + name + ".png";
@@ -171,7 +172,7 @@ class SrviewBrowser : public ::testing::Test {
         {"--headless", "--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
          "--enable-logging=stderr", "--v=0", "--window-size=" + std::to_string(kWidth) + "," + std::to_string(kHeight),
          "--dump-dom", "--screenshot=" + screenshot,
-         "file://" + page_ + "#size=" + std::to_string(kWidth) + "x" + std::to_string(kHeight) + "&ui=0&" + hash},
+         "file://" + page + "#size=" + std::to_string(kWidth) + "x" + std::to_string(kHeight) + "&ui=0&" + hash},
         directory_->path());
     Rendered out;
     EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -294,6 +295,33 @@ TEST_F(SrviewBrowser, SliderMovesTheArms) {
   const Eigen::Vector3d p0 = at0.image.at(int(before.x()), int(before.y()));
   const Eigen::Vector3d p1 = at1.image.at(int(before.x()), int(before.y()));
   EXPECT_GT((p0 - p1).norm(), 30.0);
+}
+
+// A frame's world_motion moves the world objects (a captured target that
+// drifts, srexec --view): the reference target box lifted by 2 m at t = 1 s
+// covers the pixel where the displacement puts its centre, and no longer
+// the one it covered as given.
+TEST_F(SrviewBrowser, WorldMotionMovesTheTarget) {
+  const Target target = loadTargetFile(SRW_DATA_DIR "/targets/reference.yaml");
+  ViewScene scene;
+  scene.samples.time = {0.0, 1.0};
+  scene.samples.q = {q0_, q0_};
+  scene.world.push_back(targetWorldObject(target));
+  Eigen::Isometry3d lift = Eigen::Isometry3d::Identity();
+  lift.translation() = Vec3(0.0, 0.0, 2.0);
+  scene.world_motion = {Eigen::Isometry3d::Identity(), lift};
+  const std::string page = directory_->file("moving.html");
+  std::ofstream(page) << viewPage(testing::referenceRobot(), scene).html;
+  const Camera camera{Vec3(-4.0, -7.0, 3.5), Vec3(1.2, 0.0, 0.0)};
+  const Rendered r = render("moved", "time=1&" + camera.urlParameters(), page);
+  expectCleanPage(r);
+  EXPECT_EQ(r.status["time"], 1.0);
+  const Vec3 given = target.X_IT * target.p_TBox;
+  const Eigen::Vector2d before = project(camera, given), after = project(camera, lift * given);
+  ASSERT_GT((before - after).norm(), 20.0);
+  ASSERT_TRUE(after.x() > 1 && after.y() > 1 && after.x() < kWidth - 2 && after.y() < kHeight - 2);
+  EXPECT_EQ(paintName(paintAt(r.image, after)), std::string(paintName(Paint::Target)));
+  EXPECT_NE(paintName(paintAt(r.image, before)), std::string(paintName(Paint::Target)));
 }
 
 // Bodies closer than the margin to some other body turn red. With a 1.2 m
