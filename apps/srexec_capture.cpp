@@ -18,7 +18,7 @@
 #include "core/output_file.hpp"
 #include "core/rotation.hpp"
 #include "planning/capture_target.hpp"
-#include "planning/inverse_kinematics.hpp"
+#include "planning/capture_start.hpp"
 #include "view/scene_view.hpp"
 
 namespace srw::apps {
@@ -39,23 +39,10 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
   const Model& model = loaded.model;
   const CaptureScenario& scenario = loaded.scenario;
   const CaptureTarget target = loadCaptureTarget(model, scenario.target_file);
-  FreeBody body;
-  body.mass = target.mass;
-  body.p_TCm = target.p_TCm;
-  body.I_Cm_T = target.I_Cm_T;
-  FreeBodyState start;
-  start.R_IT = target.geometry.X_IT.linear();
-  start.p_ICm = target.geometry.X_IT * target.p_TCm;
-  start.v_ICm = target.v_ICm;
-  start.w_IT_T = start.R_IT.transpose() * target.w_IT_I;
-
-  std::vector<GraspWeld> welds;
-  for (const Handle& handle : target.handles) {
-    Eigen::Isometry3d X_TG = Eigen::Isometry3d::Identity();
-    X_TG.linear() = handle.R_TG;
-    X_TG.translation() = handle.p_TG;
-    welds.push_back({handle.arm, X_TG});
-  }
+  const CaptureSetup setup = captureSetup(target);
+  const FreeBody& body = setup.body;
+  const FreeBodyState& start = setup.start;
+  const std::vector<GraspWeld>& welds = setup.welds;
   const ClosedChainModel closed(model, body, welds);
   VecX q = VecX::Zero(closed.nq), u = VecX::Zero(closed.nv);
   std::vector<DetumbleSample> before;
@@ -103,27 +90,13 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
 
     // The arms wait at the grasp frames the handles reach at the capture
     // (inverse kinematics, base held), instead of a simulated approach.
-    VecX q_robot = robot_start.q;
-    JointBounds bounds;
-    bounds.lower = VecX::Constant(model.nj, -2.0 * M_PI);
-    bounds.upper = VecX::Constant(model.nj, 2.0 * M_PI);
-    for (const Handle& handle : target.handles) {
-      const Eigen::Isometry3d X_IG = at_capture.framePose(body) * welds[&handle - target.handles.data()].X_TG;
-      IkResult ik = solveArmIk(model, data, handle.arm, X_IG, q_robot, bounds);
-      if (!ik.converged) {  // from the straight arm instead
-        VecX straight = q_robot;
-        const Arm& arm = model.arms[handle.arm];
-        straight.segment(7 + arm.first_joint, arm.bodies.size()).setZero();
-        ik = solveArmIk(model, data, handle.arm, X_IG, straight, bounds);
-      }
-      if (!ik.converged) {
-        std::fprintf(stderr, "srexec: %s: arm %s cannot reach its handle at the capture (%.3g m, %.3g rad off)\n",
-                     scenario.name.c_str(), handle.arm_name.c_str(), ik.position_error, ik.angle_error);
-        return kExitOutcome;
-      }
-      q_robot.segment(7, model.nj) = ik.joints;
+    const ArmsAtHandles arms = armsAtHandles(model, target, setup, at_capture, robot_start.q);
+    if (!arms.reached) {
+      std::fprintf(stderr, "srexec: %s: arm %s cannot reach its handle at the capture (%.3g m, %.3g rad off)\n",
+                   scenario.name.c_str(), arms.failed_arm.c_str(), arms.position_error, arms.angle_error);
+      return kExitOutcome;
     }
-    q.head(model.nq) = q_robot;
+    q.head(model.nq) = arms.q_robot;
     u.head(model.nv) = robot_start.u;
     setTargetState(closed, at_capture, q, u);
   }

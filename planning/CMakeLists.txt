@@ -9,6 +9,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(srw_planning
   capture_target.cpp
+  capture_start.cpp
   base_motion.cpp
   joint_path.cpp
   configuration_checker.cpp
