@@ -1,6 +1,5 @@
 #include "planning/capture_planner.hpp"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -751,22 +750,6 @@ CapturePlan planCapture(const Model& model, const CaptureTarget& target, const R
   return planner.run();
 }
 
-namespace {
-
-// Roll-pitch-yaw rates from the base angular velocity (base axes) for
-// R_IB = Rz(yaw) Ry(pitch) Rx(roll): w_B = E rpy_dot with
-// E = [[1, 0, -sin p], [0, cos r, sin r cos p], [0, -sin r, cos r cos p]].
-Vec3 rollPitchYawRates(const Vec3& rpy, const Vec3& w_IB_B) {
-  const double sr = std::sin(rpy[0]), cr = std::cos(rpy[0]);
-  const double sp = std::sin(rpy[1]), cp = std::cos(rpy[1]);
-  if (!(std::abs(cp) > 1e-6)) throw std::runtime_error("planTrajectory: base pitch too close to +-90 deg for roll-pitch-yaw");
-  Mat3 E;
-  E << 1.0, 0.0, -sp, 0.0, cr, sr * cp, 0.0, -sr, cr * cp;
-  return E.partialPivLu().solve(w_IB_B);
-}
-
-}  // namespace
-
 JointTrajectory planTrajectory(const Model& model, const CapturePlan& plan) {
   if (plan.plan_samples.time.empty()) throw std::invalid_argument("planTrajectory: the plan has no trajectory");
   const TrajectorySamples& s = plan.plan_samples;
@@ -783,7 +766,7 @@ JointTrajectory planTrajectory(const Model& model, const CapturePlan& plan) {
     if (plan.base_mode == BaseMode::Free) {
       const Vec3 rpy = rollPitchYawFromRotation(s.R_IB_free[k]);
       trajectory.position.row(k).head<3>() = rpy.transpose();
-      trajectory.rate.row(k).head<3>() = rollPitchYawRates(rpy, s.w_IB_B_free[k]).transpose();
+      trajectory.rate.row(k).head<3>() = (angleRatesFromAngularVelocity(rpy) * s.w_IB_B_free[k]).transpose();
     } else {
       trajectory.position.row(k).head<3>() = rpy0.transpose();
       trajectory.rate.row(k).head<3>().setZero();

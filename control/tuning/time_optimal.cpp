@@ -11,6 +11,7 @@
 #include "control/control_model.hpp"
 #include "control/tuning/settling_bound.hpp"
 #include "core/dynamics.hpp"
+#include "core/free_floating.hpp"
 
 namespace srw {
 namespace {
@@ -48,7 +49,7 @@ const char* applicationStatusName(Ipopt::ApplicationReturnStatus status) {
 class ForceMap {
  public:
   ForceMap(const Model& model, TimeOptimalModel kind)
-      : model_(model), kind_(kind), data_(model), n_(3 + model.nj), q_(model.nq), u_(model.nv), u_dot_(model.nv) {}
+      : model_(model), kind_(kind), data_(model), n_(3 + model.nj), q_(model.nq), u_(model.nv), nu_dot_(n_) {}
 
   int coordinates() const { return n_; }
   int rows() const { return n_; }
@@ -64,25 +65,15 @@ class ForceMap {
       return;
     }
     // Exact inverse dynamics of the free-floating plant with no force on the
-    // base. Base position and velocity do not enter the forces (Galilean
-    // invariance): the base sits at the origin at rest; its linear
-    // acceleration is the one that makes F_I = 0, found from one evaluation
-    // since Q is affine in u_dot and M_tt = m I.
+    // base (core's zeroBaseForceInverseDynamics). Base position and velocity
+    // do not enter the forces (Galilean invariance): the base sits at the
+    // origin at rest.
     plantStateFromControlState(model_, X, V, Vec3::Zero(), Vec3::Zero(), q_, u_);
-    const double roll = X[0], pitch = X[1], roll_rate = V[0], pitch_rate = V[1];
-    const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
-    const Mat3 E = angularVelocityFromAngleRates(X.head<3>());
-    Mat3 E_dot;  // d/dt of E(roll, pitch) (control_coordinates.hpp)
-    E_dot << 0.0, 0.0, -cp * pitch_rate,
-             0.0, -sr * roll_rate, cr * cp * roll_rate - sr * sp * pitch_rate,
-             0.0, -cr * roll_rate, -sr * cp * roll_rate - cr * sp * pitch_rate;
-    u_dot_.head<3>().setZero();
-    u_dot_.segment<3>(3) = E * A.head<3>() + E_dot * V.head<3>();
-    u_dot_.tail(model_.nj) = A.tail(model_.nj);
-    const Vec3 force = inverseDynamics(model_, data_, q_, u_, u_dot_).head<3>();
-    u_dot_.head<3>() = -force / model_.total_mass;
-    out = inverseDynamics(model_, data_, q_, u_, u_dot_).tail(n_);
-    residual_force_ = data_.tau.head<3>().norm();
+    nu_dot_.head<3>() = angularVelocityFromAngleRates(X.head<3>()) * A.head<3>() +
+                        angularVelocityFromAngleRatesDerivative(X.head<3>(), V.head<3>()) * V.head<3>();
+    nu_dot_.tail(model_.nj) = A.tail(model_.nj);
+    out = zeroBaseForceInverseDynamics(model_, data_, q_, u_, nu_dot_);
+    residual_force_ = data_.tau.head<3>().norm();  // the last inverse dynamics' base force
   }
 
   double residualForce() const { return residual_force_; }  ///< |F_I| of the last evaluation [N]
@@ -92,7 +83,7 @@ class ForceMap {
   const TimeOptimalModel kind_;
   Data data_;
   const int n_;
-  VecX q_, u_, u_dot_;
+  VecX q_, u_, nu_dot_;
   MatX Mc_;
   double residual_force_ = 0.0;
 };
