@@ -1,22 +1,19 @@
 #include "control/control_model.hpp"
 
-#include <Eigen/Cholesky>
-
 #include "control/control_coordinates.hpp"
 #include "core/dynamics.hpp"
+#include "core/free_floating.hpp"
 #include "core/kinematics.hpp"
 #include "core/rotation.hpp"
 
 namespace srw {
 
 void controlMassMatrix(const Model& model, Data& data, const ConstVectorRef& q, ControlModelKind kind, MatX& Mc) {
-  const int n = 3 + model.nj;
-  const MatX& M = massMatrix(model, data, q);
-  Mc = M.bottomRightCorner(n, n);
   if (kind == ControlModelKind::ZeroLinearMomentum) {
-    const Mat3 M_tt = M.topLeftCorner<3, 3>();
-    const Eigen::Matrix<double, 3, Eigen::Dynamic> M_tr = M.topRightCorner(3, n);
-    Mc.noalias() -= M_tr.transpose() * Eigen::LLT<Mat3>(M_tt).solve(M_tr);
+    baseEliminatedInertia(model, data, q, BaseElimination::Translation, Mc);
+  } else {
+    const int n = 3 + model.nj;
+    Mc = massMatrix(model, data, q).bottomRightCorner(n, n);
   }
   const Mat3 E = angularVelocityFromAngleRates(rollPitchYawFromRotation(baseRotation(q)));
   // Mc <- B^T Mc B with B = blockdiag(E, 1).

@@ -26,7 +26,8 @@
 /// M_tt v_dot + M_tr nu_dot = -(nonlinear terms) eliminate v_dot, and the
 /// effective inertia of the r-motion is the Schur complement
 ///   M_rr - M_rt M_tt^-1 M_tr        (the same matrix as for zero linear
-/// momentum, where v_IB = -M_tt^-1 M_tr nu), mapped through B like above.
+/// momentum, where v_IB = -M_tt^-1 M_tr nu; core's baseEliminatedInertia,
+/// core/free_floating.hpp), mapped through B like above.
 /// Exact up to the neglected nonlinear terms; not the paper's.
 ///
 /// Both depend on the joint angles and on roll and pitch only (M_rr is in

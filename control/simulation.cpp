@@ -138,9 +138,7 @@ class ClosedLoop {
       // The law sees only the joints, with their inertia under a torque-free base.
       const int nj = model_.nj;
       law_matrix_.setZero(n_, n_);
-      law_matrix_.bottomRightCorner(nj, nj) = Mc_.bottomRightCorner(nj, nj);
-      law_matrix_.bottomRightCorner(nj, nj).noalias() -=
-          Mc_.bottomLeftCorner(nj, 3) * Mc_.topLeftCorner<3, 3>().llt().solve(Mc_.topRightCorner(3, nj));
+      law_matrix_.bottomRightCorner(nj, nj) = eliminateLeadingCoordinates(Mc_, 3);
     }
     ++model_updates_;
   }

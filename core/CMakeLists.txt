@@ -9,6 +9,7 @@ add_library(srw_core
   rotation.cpp
   integrators.cpp
   free_floating.cpp
+  base_motion.cpp
   state_file.cpp
   output_file.cpp
   model_export.cpp

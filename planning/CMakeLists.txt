@@ -9,7 +9,6 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(srw_planning
   capture_target.cpp
-  base_motion.cpp
   joint_path.cpp
   configuration_checker.cpp
   inverse_kinematics.cpp

@@ -5,13 +5,13 @@
 /// separation of state space and validity checker); `CollisionChecker` answers
 /// it with the collision library, placing the base where momentum
 /// conservation puts it: attitude fixed (the start's), position such that the
-/// system centre of mass stays at its start (base_motion.hpp).
+/// system centre of mass stays at its start (core/base_motion.hpp).
 #include <memory>
 #include <string>
 
 #include "collision/clearance.hpp"
 #include "collision/motion_check.hpp"
-#include "planning/base_motion.hpp"
+#include "core/base_motion.hpp"
 
 namespace srw {
 

@@ -24,7 +24,7 @@
 /// into the bounds where that fits.
 ///
 /// Base. The base attitude is the start's; its position follows the system
-/// centre of mass, which does not move (base_motion.hpp): with the arm's
+/// centre of mass, which does not move (core/base_motion.hpp): with the arm's
 /// first moment S_a(q_a) and the others' S_o, both in base axes,
 ///   p_IB = c_I - R_IB (S_o + S_a(q_a)) / m_total,
 /// and the solve includes that recoil in its Jacobian exactly. An arm's set
@@ -40,7 +40,7 @@
 ///         + w_b min(bound distance, b_cap) - w_t travel - w_r reaction,
 /// travel the largest joint change from the start [rad] and reaction the
 /// base attitude change a straight joint-space move from the start would
-/// cause to first order, |G_a(q) (q_a - q_a,start)| [rad] (G: base_motion).
+/// cause to first order, |G_a(q) (q_a - q_a,start)| [rad] (G: core/base_motion.hpp).
 ///
 /// Reach. When no posture of an arm attains its grasp frame, the set says
 /// which part fails: the position (then `position_distance`, the least

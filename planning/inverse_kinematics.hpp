@@ -4,7 +4,7 @@
 /// least squares with Levenberg-Marquardt damping, for one arm with the base
 /// pose given, and for several arms at once with the base placed by
 /// momentum conservation (the system centre of mass stays put, the
-/// attitude is given; base_motion.hpp), plus a search along one arm's
+/// attitude is given; core/base_motion.hpp), plus a search along one arm's
 /// self-motion (its 7th degree of freedom) for a better posture.
 ///
 /// Error of a pose: e = [p_des - p; log(R_des R^T)] in I (position [m],
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "core/model.hpp"
-#include "planning/base_motion.hpp"
+#include "core/base_motion.hpp"
 
 namespace srw {
 

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "planning/base_motion.hpp"
+#include "core/base_motion.hpp"
+#include "core/free_floating.hpp"
 #include "planning/so3.hpp"
 
 namespace srw {
@@ -55,6 +56,7 @@ TrajectoryFigures trajectoryFigures(const Model& model, const TrajectorySamples&
   f.duration = s.time.back() - s.time.front();
   const Mat3 R0 = s.R_IB_free.front();
   double torque_square_integral = 0.0;
+  VecX nu(model.nv - 3), nu_dot(model.nv - 3);
   for (std::size_t k = 0; k < n; ++k) {
     const Vec3 drift = so3::log(R0.transpose() * s.R_IB_free[k]);
     f.peak_drift = std::max(f.peak_drift, drift.norm());
@@ -64,18 +66,24 @@ TrajectoryFigures trajectoryFigures(const Model& model, const TrajectorySamples&
     }
     // Forces at the pose each mode gives the base (the torques do not depend
     // on the attitude; the held figure uses the start attitude).
-    const VecX held = capturedMotionForces(model, data, s.configuration[k], s.joint_rates[k],
-                                           s.joint_accelerations[k], true);
-    const VecX free = capturedMotionForces(model, data, s.configuration[k], s.joint_rates[k],
-                                           s.joint_accelerations[k], false);
-    const Vec3 T_B = held.segment<3>(3);
+    // Held: w_IB = 0 and no base force (the base translates at zero linear
+    // momentum); the base torque is what the attitude controller applies.
+    const VecX& q = s.configuration[k];
+    nu << Vec3::Zero(), s.joint_rates[k];
+    nu_dot << Vec3::Zero(), s.joint_accelerations[k];
+    const VecX held =
+        zeroBaseForceInverseDynamics(model, data, q, zeroLinearMomentumSpeeds(model, data, q, nu), nu_dot);
+    // Free: nothing on the base, zero momentum.
+    const VecX free_joint_torques = zeroBaseWrenchInverseDynamics(
+        model, data, q, zeroMomentumSpeeds(model, data, q, s.joint_rates[k]), s.joint_accelerations[k]);
+    const Vec3 T_B = held.head<3>();
     f.base_torque_held.push_back(T_B);
     f.peak_base_torque = std::max(f.peak_base_torque, T_B.norm());
     f.peak_base_torque_axis = std::max(f.peak_base_torque_axis, T_B.cwiseAbs().maxCoeff());
     if (k + 1 < n) torque_square_integral += T_B.squaredNorm() * (s.time[k + 1] - s.time[k]);
     f.peak_joint_torque_held = std::max(f.peak_joint_torque_held, held.tail(model.nj).cwiseAbs().maxCoeff());
-    f.peak_joint_torque_free = std::max(f.peak_joint_torque_free, free.tail(model.nj).cwiseAbs().maxCoeff());
-    f.joint_torque.push_back(mode == BaseMode::Held ? held.tail(model.nj) : free.tail(model.nj));
+    f.peak_joint_torque_free = std::max(f.peak_joint_torque_free, free_joint_torques.cwiseAbs().maxCoeff());
+    f.joint_torque.push_back(mode == BaseMode::Held ? VecX(held.tail(model.nj)) : free_joint_torques);
     f.peak_joint_rate = std::max(f.peak_joint_rate, s.joint_rates[k].cwiseAbs().maxCoeff());
     if (k > 0) f.joint_path_length += (s.joints[k] - s.joints[k - 1]).norm();
   }

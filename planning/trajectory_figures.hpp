@@ -4,7 +4,9 @@
 /// collisions, evaluated independently of the optimiser: the free base's
 /// attitude from the base rows of core's mass matrix (zero momentum,
 /// integrated on a fine grid), the held base's torque and every joint torque
-/// from core's inverse dynamics (base_motion.hpp: capturedMotionForces), and
+/// from core's inverse dynamics (free_floating.hpp: held base,
+/// zeroBaseForceInverseDynamics with the base not turning; free base,
+/// zeroBaseWrenchInverseDynamics), and
 /// the clearance with the collision library's sampled and continuous checks
 /// at the base pose the motion produces.
 #include <array>

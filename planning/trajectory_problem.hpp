@@ -24,7 +24,7 @@
 /// knot interval): clearance, tool and approach constraints at grid points,
 /// the base's angular velocity at sub-interval midpoints.
 ///
-/// Base. Position from the fixed system centre of mass (base_motion.hpp)
+/// Base. Position from the fixed system centre of mass (core/base_motion.hpp)
 /// in both modes. Attitude:
 /// - held: the start attitude R_0 throughout;
 /// - free: R(s_j) = R_0 Exp(phi_j), with the drift phi_j (j = 1..N) further
@@ -62,7 +62,7 @@
 #include <vector>
 
 #include "collision/clearance.hpp"
-#include "planning/base_motion.hpp"
+#include "core/base_motion.hpp"
 #include "planning/inverse_kinematics.hpp"
 #include "planning/joint_path.hpp"
 

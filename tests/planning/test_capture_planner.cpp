@@ -14,6 +14,7 @@
 #include "core/dynamics.hpp"
 #include "core/integrators.hpp"
 #include "core/joint_trajectory.hpp"
+#include "core/free_floating.hpp"
 #include "core/kinematics.hpp"
 #include "core/robot_file.hpp"
 #include "core/rotation.hpp"
@@ -157,8 +158,17 @@ void expectValidCapture(const Planned& p, BaseMode mode, double margin = 0.02) {
   VecX joints, qd, qdd;
   for (std::size_t k = 0; k < times.size(); ++k) {
     path.evaluate(times[k], joints, qd, qdd);
-    const VecX Q = capturedMotionForces(model, data, q[k], qd, qdd, mode == BaseMode::Held);
-    EXPECT_LE(Q.tail(model.nj).cwiseAbs().maxCoeff(), 50.0);
+    VecX joint_torques;
+    if (mode == BaseMode::Held) {  // base not turning, no base force
+      VecX nu = VecX::Zero(model.nv - 3), nu_dot = VecX::Zero(model.nv - 3);
+      nu.tail(model.nj) = qd;
+      nu_dot.tail(model.nj) = qdd;
+      const VecX u = zeroLinearMomentumSpeeds(model, data, q[k], nu);
+      joint_torques = zeroBaseForceInverseDynamics(model, data, q[k], u, nu_dot).tail(model.nj);
+    } else {  // nothing on the base
+      joint_torques = zeroBaseWrenchInverseDynamics(model, data, q[k], zeroMomentumSpeeds(model, data, q[k], qd), qdd);
+    }
+    EXPECT_LE(joint_torques.cwiseAbs().maxCoeff(), 50.0);
     EXPECT_LE(qd.cwiseAbs().maxCoeff(), 0.3 + 1e-9);
   }
 }

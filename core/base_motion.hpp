@@ -26,6 +26,12 @@
 ///   is T_B = dL_B/dt = d/dt (A(q) q_dot) (no gravity: it scales as 1/s^2
 ///   when the motion is slowed by s).
 ///
+/// The same relations from the full mass matrix (any tree, not only serial
+/// arms off the base, and with the base speeds' linear part too) are in
+/// free_floating.hpp (baseReactionMap, zeroMomentumSpeeds); these per-arm
+/// sums are the fast path for the planner, whose finite differences
+/// re-evaluate one arm at a time. The tests check one against the other.
+///
 /// Evaluation. All quantities of an arm depend on that arm's joints only
 /// (sums over its bodies); the whole robot's follow by combining the arms'
 /// sums. So a change of one arm's joints re-evaluates that arm alone
@@ -89,24 +95,11 @@ Vec3 heldBaseAngularMomentum(const BaseMotionData& data, const ConstVectorRef& j
 VecX configurationWithCenterOfMass(const Model& model, BaseMotionData& data, const Mat3& R_IB, const Vec3& c_I,
                                    const ConstVectorRef& joints);
 
-/// The system centre of mass of configuration q, in I (runs computeBaseMotion).
+/// The system centre of mass of configuration q, in I, from the per-arm sums:
+/// c_I = p_IB + R_IB c_B (runs computeBaseMotion). The same quantity as
+/// free_floating.hpp's systemCenterOfMass(model, Data&, q) to round-off
+/// (tested); the planner takes this one so that placing the base by c_I
+/// (configurationWithCenterOfMass) uses the very sums c_I came from.
 Vec3 systemCenterOfMass(const Model& model, BaseMotionData& data, const ConstVectorRef& q);
-
-/// Generalised speeds u (size nv) of a free-floating robot at zero momentum
-/// moving its joints at `joint_rates`, from the base rows of the mass matrix:
-/// M_bb u_b + M_bm q_dot = 0. Independent of BaseMotionData (core's mass
-/// matrix), used for the figures and to cross-check G.
-VecX zeroMomentumSpeeds(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& joint_rates);
-
-/// Generalised forces when the joints move with (q_dot, q_ddot) from
-/// configuration q (size nq) at zero momentum, by core's inverse dynamics:
-/// - held base: base angular velocity and acceleration zero, base
-///   translation free (zero base force); the base torque T_B (entries 3..5)
-///   is what the attitude controller must apply;
-/// - free base: base force and torque zero, the base moves as momentum
-///   conservation makes it.
-/// Returns Q (size nv): [F_I (zero), T_B, joint torques].
-VecX capturedMotionForces(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& joint_rates,
-                          const ConstVectorRef& joint_accelerations, bool base_held);
 
 }  // namespace srw

@@ -1,9 +1,8 @@
-#include "planning/base_motion.hpp"
+#include "core/base_motion.hpp"
 
 #include <Eigen/Cholesky>
 #include <stdexcept>
 
-#include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/rotation.hpp"
 
@@ -128,35 +127,6 @@ VecX configurationWithCenterOfMass(const Model& model, BaseMotionData& data, con
 Vec3 systemCenterOfMass(const Model& model, BaseMotionData& data, const ConstVectorRef& q) {
   computeBaseMotion(model, data, q.tail(model.nj));
   return q.head<3>() + baseRotation(q) * data.c_B;
-}
-
-VecX zeroMomentumSpeeds(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& joint_rates) {
-  const MatX& M = massMatrix(model, data, q);
-  VecX u(model.nv);
-  u.tail(model.nj) = joint_rates;
-  u.head<6>() = -M.topLeftCorner<6, 6>().llt().solve(M.topRightCorner(6, model.nj) * joint_rates);
-  return u;
-}
-
-VecX capturedMotionForces(const Model& model, Data& data, const ConstVectorRef& q, const ConstVectorRef& joint_rates,
-                          const ConstVectorRef& joint_accelerations, bool base_held) {
-  const MatX M = massMatrix(model, data, q);
-  VecX u = VecX::Zero(model.nv);
-  u.tail(model.nj) = joint_rates;
-  VecX u_dot = VecX::Zero(model.nv);
-  u_dot.tail(model.nj) = joint_accelerations;
-  if (base_held) {
-    // w_IB = 0; the base translates so that the linear momentum stays zero.
-    const auto M_vv = M.topLeftCorner<3, 3>();
-    u.head<3>() = -M_vv.llt().solve(M.topRightCorner(3, model.nj) * joint_rates);
-    const VecX Q0 = inverseDynamics(model, data, q, u, u_dot);
-    u_dot.head<3>() = -M_vv.llt().solve(Q0.head<3>());  // zero base force
-  } else {
-    u.head<6>() = -M.topLeftCorner<6, 6>().llt().solve(M.topRightCorner(6, model.nj) * joint_rates);
-    const VecX Q0 = inverseDynamics(model, data, q, u, u_dot);
-    u_dot.head<6>() = -M.topLeftCorner<6, 6>().llt().solve(Q0.head<6>());  // zero base wrench
-  }
-  return inverseDynamics(model, data, q, u, u_dot);
 }
 
 }  // namespace srw
