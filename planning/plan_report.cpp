@@ -91,6 +91,7 @@ json planReportJson(const Model& model, const CapturePlan& plan, const PlanRepor
                          {"cost", plan.optimizer.cost},
                          {"max_violation", plan.optimizer.max_violation},
                          {"best_feasible_kept", plan.optimizer.best_feasible_kept},
+                         {"stalled", plan.optimizer.stalled},
                          {"warm_start", plan.warm_start}};
   if (plan.trajectory) {
     const double straight_drift = plan.straight_figures.final_drift;

@@ -38,8 +38,9 @@ const char* statusName(Ipopt::ApplicationReturnStatus status) {
 class Adapter : public Ipopt::TNLP {
  public:
   Adapter(DifferentiableProblem& problem, const VecX& x_lower, const VecX& x_upper, const VecX& g_lower,
-          const VecX& g_upper, const VecX& x0, const Deadline& deadline)
-      : problem_(problem),
+          const VecX& g_upper, const VecX& x0, const Deadline& deadline, const StallTest& stall)
+      : stall_(stall),
+        problem_(problem),
         x_lower_(x_lower),
         x_upper_(x_upper),
         g_lower_(g_lower),
@@ -123,6 +124,15 @@ class Adapter : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number, Number,
                              Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    // The last point evaluated is the iterate Ipopt accepted; only feasible
+    // iterates count, so a stretch of infeasible ones is not a stall.
+    const bool iterate_feasible =
+        value_x_.size() > 0 &&
+        maxViolation(value_x_, x_lower_, x_upper_, value_.g, g_lower_, g_upper_) <= feasibility_tolerance_;
+    if (iterate_feasible && stall_.stalled(best_feasible_terms_)) {
+      stalled_ = true;
+      return false;
+    }
     return !deadline_.expired();
   }
 
@@ -130,8 +140,11 @@ class Adapter : public Ipopt::TNLP {
   double final_cost_ = 0.0;
   VecX best_feasible_x_;
   double best_feasible_cost_ = std::numeric_limits<double>::infinity();
+  VecX best_feasible_terms_;  ///< its cost terms (empty before the first)
   double feasibility_tolerance_ = 0.0;
   int iterations_ = 0;
+  StallTest stall_;
+  bool stalled_ = false;
   int evaluations_ = 0, derivative_evaluations_ = 0;
 
  private:
@@ -168,6 +181,7 @@ class Adapter : public Ipopt::TNLP {
     if (maxViolation(x, x_lower_, x_upper_, e.g, g_lower_, g_upper_) > feasibility_tolerance_) return;
     best_feasible_x_ = x;
     best_feasible_cost_ = e.cost;
+    best_feasible_terms_ = e.cost_terms;
   }
 
   DifferentiableProblem& problem_;
@@ -186,6 +200,19 @@ std::mutex& ipoptMutex() {
 
 }  // namespace
 
+bool StallTest::stalled(const VecX& best_feasible_terms) {
+  if (iterations_ <= 0) return false;
+  history_.push_back(best_feasible_terms);
+  if (static_cast<int>(history_.size()) <= iterations_) return false;
+  const VecX& before = history_[history_.size() - 1 - static_cast<std::size_t>(iterations_)];
+  if (before.size() == 0 || before.size() != best_feasible_terms.size()) return false;
+  for (int k = 0; k < before.size(); ++k) {
+    const double now = best_feasible_terms[k];
+    if (now > term_floor_ && before[k] - now > improvement_ * std::abs(before[k])) return false;
+  }
+  return true;
+}
+
 double maxViolation(const VecX& x, const VecX& x_lower, const VecX& x_upper, const VecX& g, const VecX& g_lower,
                     const VecX& g_upper) {
   double worst = 0.0;
@@ -198,7 +225,9 @@ OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, co
                          const VecX& g_lower, const VecX& g_upper, const VecX& x0, const OptimizerOptions& options) {
   const std::lock_guard<std::mutex> one_solve_at_a_time(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
-  Ipopt::SmartPtr<Adapter> adapter = new Adapter(problem, x_lower, x_upper, g_lower, g_upper, x0, options.deadline);
+  Ipopt::SmartPtr<Adapter> adapter = new Adapter(problem, x_lower, x_upper, g_lower, g_upper, x0, options.deadline,
+                                                StallTest(options.stall_iterations, options.stall_improvement,
+                                                          options.stall_term_floor));
   adapter->feasibility_tolerance_ = 100.0 * options.constraint_tolerance;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
@@ -216,7 +245,9 @@ OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, co
   app->Options()->SetNumericValue("acceptable_constr_viol_tol", 10.0 * options.constraint_tolerance);
   app->Options()->SetNumericValue("max_cpu_time", std::max(std::min(options.max_time, options.deadline.remaining()), 0.01));
   OptimizerResult result;
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  // "": no options file. Ipopt would otherwise read an ipopt.opt in the working
+  // directory, and a stray one would change every plan made there.
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     result.status = "Ipopt initialisation failed";
     result.x = x0;
     return result;
@@ -232,14 +263,26 @@ OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, co
   result.cost = e.cost;
   result.max_violation = maxViolation(result.x, x_lower, x_upper, e.g, g_lower, g_upper);
   result.feasible = result.max_violation <= 100.0 * options.constraint_tolerance && std::isfinite(result.cost);
-  if (!result.feasible && adapter->best_feasible_x_.size() == x0.size()) {
+  // Short of a certified optimum, the cheapest feasible point Ipopt passed
+  // is the better trajectory than a costlier or infeasible last iterate.
+  const bool certified = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  const bool keep_best = adapter->best_feasible_x_.size() == x0.size() &&
+                         (adapter->stalled_ || (!certified && (!result.feasible || adapter->best_feasible_cost_ < result.cost)));
+  if (keep_best) {
     result.x = adapter->best_feasible_x_;
     problem.evaluate(result.x, e, false);
     result.cost = e.cost;
     result.max_violation = maxViolation(result.x, x_lower, x_upper, e.g, g_lower, g_upper);
     result.feasible = true;
     result.best_feasible_kept = true;
-    result.status += " (the best feasible point it passed kept)";
+    if (adapter->stalled_) {
+      result.stalled = true;
+      result.status = "stalled: no cost term of the cheapest feasible point improved by more than " +
+                      std::to_string(options.stall_improvement) + " (relative) in " +
+                      std::to_string(options.stall_iterations) + " iterations; that point kept";
+    } else {
+      result.status += " (the cheapest feasible point it passed kept)";
+    }
   }
   result.converged =
       (status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level) && result.feasible;

@@ -11,6 +11,7 @@
 /// problem's evaluation (TrajectoryProblemSettings::threads) or in separate
 /// processes.
 #include <string>
+#include <vector>
 
 #include "core/deadline.hpp"
 #include "planning/trajectory_problem.hpp"
@@ -36,6 +37,36 @@ struct OptimizerOptions {
   /// (status "user requested stop"; the last iterate is kept).
   Deadline deadline;
   int print_level = 0;                 ///< Ipopt's print_level (0: silent)
+  /// Stop once no cost term of the cheapest feasible point has improved by
+  /// more than stall_improvement (relative to itself) over the last
+  /// stall_iterations feasible iterates (0: never; a stretch of infeasible
+  /// iterates is Ipopt still working, not a stall); a term below
+  /// stall_term_floor counts as done. With the min-over-pairs clearance the
+  /// iterates keep trading cost against feasibility long after the feasible
+  /// point has settled (the objective jumps by 10x between iterations), so
+  /// Ipopt's own acceptable test rarely fires and most solves ran to
+  /// max_iterations. Per term, not on the sum: once the drift is reduced
+  /// 20x its term is a thousandth of the sum and still improving.
+  int stall_iterations = 20;
+  double stall_improvement = 0.01;
+  double stall_term_floor = 1e-6;
+};
+
+/// The stall test of OptimizerOptions, one iteration at a time.
+class StallTest {
+ public:
+  StallTest(int iterations, double improvement, double term_floor)
+      : iterations_(iterations), improvement_(improvement), term_floor_(term_floor) {}
+  /// Takes the cost terms of the cheapest feasible point so far (empty
+  /// before the first feasible point) after an iteration; true when each
+  /// term is below the floor or has improved by at most `improvement` x its
+  /// value `iterations` iterations ago.
+  bool stalled(const VecX& best_feasible_terms);
+
+ private:
+  int iterations_;
+  double improvement_, term_floor_;
+  std::vector<VecX> history_;
 };
 
 struct OptimizerResult {
@@ -47,6 +78,8 @@ struct OptimizerResult {
   /// Ipopt's last iterate was infeasible, and x is the cheapest feasible
   /// point it evaluated on the way (feasible is then true).
   bool best_feasible_kept = false;
+  /// Stopped by the stall test (x is then the cheapest feasible point).
+  bool stalled = false;
   std::string status;          ///< Ipopt's return status in words
   int iterations = 0;
   double time = 0.0;           ///< [s] wall time

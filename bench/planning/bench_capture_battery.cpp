@@ -12,7 +12,9 @@
 //   median_s, p95_s      planning time per call
 // SRW_BATTERY_CASES and SRW_BATTERY_SEEDS shrink it for a quick look;
 // SRW_BATTERY_ONLY=3,17,41 plans those cases alone (the classes and the
-// generator are unchanged); SRW_BATTERY_IPOPT_PRINT=5 shows Ipopt's log.
+// generator are unchanged); SRW_BATTERY_IPOPT_PRINT=5 shows Ipopt's log;
+// SRW_BATTERY_STALL_ITERATIONS and SRW_BATTERY_STALL_IMPROVEMENT override
+// the optimiser's stall test (0 iterations: off).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -90,6 +92,9 @@ void BM_CaptureBattery(benchmark::State& state) {
         CapturePlannerOptions options;
         options.seed = static_cast<unsigned>(seed);
         options.optimizer.print_level = environmentInt("SRW_BATTERY_IPOPT_PRINT", 0);
+        options.optimizer.stall_iterations = environmentInt("SRW_BATTERY_STALL_ITERATIONS", options.optimizer.stall_iterations);
+        if (const char* improvement = std::getenv("SRW_BATTERY_STALL_IMPROVEMENT"))
+          options.optimizer.stall_improvement = std::atof(improvement);
         const auto began = std::chrono::steady_clock::now();
         const CapturePlan plan = planCapture(model, k.battery_case.target, k.battery_case.start, options);
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
@@ -109,8 +114,11 @@ void BM_CaptureBattery(benchmark::State& state) {
         if (k.feasibility.klass == testing::FeasibilityClass::Penetrating && plan.status != PlanStatus::HandlePenetrates)
           ++missed_penetration;
         if (plan.status == PlanStatus::Success && !plan.execution.verified) ++false_success;
-        std::fprintf(stderr, "%-3zu seed %d  %-24s %-26s %6.2f s  %s\n", c, seed,
-                     testing::feasibilityClassName(k.feasibility.klass), status.c_str(), times.back(),
+        std::fprintf(stderr, "%-3zu seed %d  %-24s %-26s %6.2f s [goals %.2f sampling %.2f optimisation %.2f (%d runs, %d it) verification %.2f] drift %.1e (straight %.1e)  %s\n",
+                     c, seed, testing::feasibilityClassName(k.feasibility.klass), status.c_str(), times.back(),
+                     plan.times.goals, plan.times.sampling, plan.times.optimization, plan.optimizer_runs,
+                     plan.optimizer.iterations, plan.times.verification, plan.plan_figures.final_drift,
+                     plan.straight_figures.final_drift,
                      seed == 1 ? (k.battery_case.description + " | " + plan.message).c_str() : plan.message.c_str());
       }
     }
