@@ -312,7 +312,10 @@ TEST(CapturePlannerStatuses, StartBeyondTheElbowFoldFromEveryGraspIsNoPathWithin
   CapturePlannerOptions options;
   options.seed = 1;
   options.default_position_limit = stowed_elbow + 2.0 * kPi + 0.1;  // 223.6 deg: admits the start
-  options.time_budget = 0.2;  // [s]: the search would find nothing in any time
+  // [s]: the search would find nothing in any time. The budget covers the
+  // whole call, so it must leave the goal stage (~0.1 s alone) room on a
+  // loaded machine: with 0.2 s the goal stage ran out under load 10.
+  options.time_budget = 2.0;
   const CapturePlan plan = planCapture(model, referenceTarget(), start, options);
   EXPECT_EQ(plan.status, PlanStatus::NoPathWithinBudget) << planStatusName(plan.status) << ": " << plan.message;
   EXPECT_FALSE(plan.trajectory);
