@@ -6,13 +6,11 @@
 // kinematics, torques by core's inverse dynamics.
 #include <gtest/gtest.h>
 
-#include <Eigen/Cholesky>
 #include <map>
 
 #include "collision/target_file.hpp"
 #include "collision/trajectory_clearance.hpp"
 #include "core/dynamics.hpp"
-#include "core/integrators.hpp"
 #include "core/joint_trajectory.hpp"
 #include "core/kinematics.hpp"
 #include "core/robot_file.hpp"
@@ -21,6 +19,7 @@
 #include "planning/capture_planner.hpp"
 #include "planning/so3.hpp"
 #include "tests/support/capture_battery.hpp"
+#include "tests/support/driven_motion.hpp"
 #include "tests/support/reference_robot.hpp"
 
 namespace srw {
@@ -51,52 +50,13 @@ const Planned& planFor(const std::string& file, BaseMode mode = BaseMode::Free, 
   return *slot;
 }
 
-// The base driven by the planned joints (zero base wrench for a free base,
-// attitude fixed for a held one), integrated with core's forward dynamics;
-// returns full configurations at `times`.
+// The base driven by the planned joints (tests/support/driven_motion.hpp);
+// full configurations at `times`.
 std::vector<VecX> drivenMotion(const JointPath& path, bool base_held, const std::vector<double>& times) {
-  const Model& model = robot();
-  Data data(model);
-  VecX y(13);
-  y.head<7>() = stowed().q.head<7>();
-  y.segment<4>(3).normalize();
-  y.tail<6>().setZero();
-  const OdeRightHandSide f = [&](double t, const VecX& state, VecX& y_dot) {
-    VecX joints, qd, qdd;
-    path.evaluate(t, joints, qd, qdd);
-    VecX q(model.nq), u(model.nv);
-    q << state.head<7>(), joints;
-    u << state.tail<6>(), qd;
-    const MatX& M = massMatrix(model, data, q);
-    const VecX Q_N = nonlinearEffects(model, data, q, u);
-    VecX q_dot(model.nq);
-    configurationRate(model, q, u, q_dot);
-    y_dot.setZero(13);
-    y_dot.head<7>() = q_dot.head<7>();
-    if (base_held) {  // w = 0: only the translation follows, with no force
-      y_dot.segment<3>(7) = -M.topLeftCorner<3, 3>().llt().solve(M.topRightCorner(3, model.nj) * qdd + Q_N.head<3>());
-    } else {
-      y_dot.tail<6>() = -M.topLeftCorner<6, 6>().llt().solve(M.topRightCorner(6, model.nj) * qdd + Q_N.head<6>());
-    }
-  };
-  AdaptiveOptions options;
-  options.relative_tolerance = 1e-10;
-  options.absolute_tolerance = 1e-12;
-  options.max_step = 0.05;
-  DormandPrince integrator(options);
-  std::vector<VecX> out;
-  double t = 0.0;
-  for (double next : times) {
-    if (next > t) {
-      EXPECT_EQ(integrator.integrate(f, t, next, y, [](VecX& s) { s.segment<4>(3).normalize(); }).status,
-                AdaptiveResult::Status::Success);
-      t = next;
-    }
-    VecX q(model.nq);
-    q << y.head<7>(), path.position(next);
-    out.push_back(q);
-  }
-  return out;
+  std::vector<VecX> q;
+  for (const testing::DrivenState& s : testing::drivenMotion(robot(), stowed().q, path, base_held, times))
+    q.push_back(s.q);
+  return q;
 }
 
 std::vector<double> sampleTimes(const JointPath& path, int per_interval = 6) {

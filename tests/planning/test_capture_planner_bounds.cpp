@@ -16,7 +16,6 @@
 #include <limits>
 
 #include "core/dynamics.hpp"
-#include "core/integrators.hpp"
 #include "core/kinematics.hpp"
 #include "core/rotation.hpp"
 #include "planning/capture_planner.hpp"
@@ -24,6 +23,7 @@
 #include "planning/joint_path.hpp"
 #include "planning/so3.hpp"
 #include "tests/support/documented_figures.hpp"
+#include "tests/support/driven_motion.hpp"
 #include "tests/support/reference_robot.hpp"
 
 namespace srw {
@@ -75,54 +75,10 @@ Vec6 baseAcceleration(const MatX& M, const VecX& Q_N, const VecX& joint_accelera
   return -M.topLeftCorner<6, 6>().llt().solve(M.topRightCorner(6, nj) * joint_acceleration + Q_N.head<6>());
 }
 
-struct DrivenState {
-  VecX q, u, joint_acceleration;
-};
+using testing::DrivenState;
 
-// The robot with the planned joints driven and the base free, integrated
-// from the start at rest with core's forward dynamics (Dormand-Prince).
 std::vector<DrivenState> drivenFreeBase(const JointPath& path, const std::vector<double>& times) {
-  const Model& model = robot();
-  Data data(model);
-  VecX y(13);
-  y.head<7>() = stowed().q.head<7>();
-  y.tail<6>().setZero();
-  const OdeRightHandSide f = [&](double t, const VecX& state, VecX& y_dot) {
-    VecX joints, rates, accelerations;
-    path.evaluate(t, joints, rates, accelerations);
-    VecX q(model.nq), u(model.nv), q_dot(model.nq);
-    q << state.head<7>(), joints;
-    u << state.tail<6>(), rates;
-    const MatX& M = massMatrix(model, data, q);
-    const VecX Q_N = nonlinearEffects(model, data, q, u);
-    configurationRate(model, q, u, q_dot);
-    y_dot.resize(13);
-    y_dot.head<7>() = q_dot.head<7>();
-    y_dot.tail<6>() = baseAcceleration(M, Q_N, accelerations);
-  };
-  AdaptiveOptions options;
-  options.relative_tolerance = 1e-10;
-  options.absolute_tolerance = 1e-12;
-  options.max_step = 0.05;
-  DormandPrince integrator(options);
-  std::vector<DrivenState> out;
-  double t = 0.0;
-  for (double next : times) {
-    if (next > t) {
-      EXPECT_EQ(integrator.integrate(f, t, next, y, [](VecX& s) { s.segment<4>(3).normalize(); }).status,
-                AdaptiveResult::Status::Success);
-      t = next;
-    }
-    DrivenState s;
-    VecX joints, rates;
-    path.evaluate(next, joints, rates, s.joint_acceleration);
-    s.q.resize(model.nq);
-    s.u.resize(model.nv);
-    s.q << y.head<7>(), joints;
-    s.u << y.tail<6>(), rates;
-    out.push_back(s);
-  }
-  return out;
+  return testing::drivenMotion(robot(), stowed().q, path, false, times);
 }
 
 std::vector<double> sampleTimes(const JointPath& path, int per_interval = 8) {
