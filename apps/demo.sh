@@ -66,7 +66,7 @@ echo "  capture/                         the capture plan: trajectory.csv, repor
 echo "  capture_run/                     the plan executed by srexec on the full nonlinear plant"
 echo "  capture_detumble/                the tumbling cube captured and detumbled: history.csv, summary.json, plots"
 echo "  capture_approach/                the approach along the plan, the grasps closing one by one, the detumble"
-echo "                                   (view.html: the robot's motion, the target at its capture pose)"
+echo "                                   (view.html: the robot and the target moving, before and after the capture)"
 echo "  campaign/                        the campaign: summary.md (success rate and Wilson interval, worst samples,"
 echo "                                   sensitivities), summary.json, records.jsonl, plots/*.png"
 echo "  capture/view.html                the plan in 3D, capture_run/view.html the executed capture: open them"
