@@ -47,7 +47,8 @@ class RunMonitor::Accumulators {
         conservation_checks_(options.conservation_checks),
         last_outside_(n_, -1),
         saturated_intervals_(n_, 0),
-        signs_(n_) {
+        signs_(n_),
+        saturated_at_last_instant_(n_, 0) {
     const std::vector<std::string> coordinate_names = controlCoordinateNames(model);
     const std::vector<std::string> actuator_names = actuatorNames(model);
     tracking_.coordinates.resize(n_);
@@ -83,6 +84,13 @@ class RunMonitor::Accumulators {
     // The intervals run so far (at least one, so that a run that stopped at
     // t = 0 gives fractions, not NaN).
     const long completed_intervals = std::max(1L, std::min(last_instant, steps_));
+    // A run that ends at instant k < steps (a stop on request, a divergence)
+    // never ran interval k: its saturation, counted when observed, is not
+    // one of the completed intervals'.
+    if (last_observed_instant_ == last_instant && last_instant < steps_) {
+      for (int i = 0; i < n_; ++i) saturated_intervals_[i] -= saturated_at_last_instant_[i] ? 1 : 0;
+      if (saturated_) --any_saturated_intervals_;
+    }
     tracking_.max_final_error = 0.0;
     tracking_.settling_time = 0.0;
     for (int i = 0; i < n_; ++i) {
@@ -146,10 +154,12 @@ class RunMonitor::Accumulators {
       a.peak_applied = std::max(a.peak_applied, std::abs(applied[i]));
       const bool this_saturated = std::abs(commanded[i]) > a.limit;
       if (k < steps_ && this_saturated) ++saturated_intervals_[i];
+      saturated_at_last_instant_[i] = this_saturated;
       saturated_ = saturated_ || this_saturated;
       signs_[i].add(applied[i], analysis.sign_change_deadband);
     }
     if (k < steps_ && saturated_) ++any_saturated_intervals_;
+    last_observed_instant_ = k;
   }
 
   // V and the error integrals compare this instant with the previous one.
@@ -230,6 +240,8 @@ class RunMonitor::Accumulators {
   std::vector<long> saturated_intervals_;
   std::vector<SignCounter> signs_;
   long any_saturated_intervals_ = 0;
+  std::vector<char> saturated_at_last_instant_;  ///< per actuator, at the last observed instant
+  long last_observed_instant_ = -1;
   bool saturated_ = false, previous_saturated_ = false;
   double error_sum_ = 0.0, previous_error_sum_ = 0.0, previous_V_ = 0.0;
   Vec3 P0_ = Vec3::Zero(), L0_ = Vec3::Zero();

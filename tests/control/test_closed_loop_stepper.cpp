@@ -120,5 +120,24 @@ TEST(ClosedLoopStepper, OneAdvanceHoldsTheTorqueOfTheLastControl) {
   EXPECT_EQ(stepper.controlUpdates(), 5);
 }
 
+// A run stopped on request at instant k ran k intervals: with every actuator
+// saturated throughout (limits far below what the law asks), the saturated
+// fraction is exactly 1, not (k + 1) / k.
+TEST(RunMonitor, ARunStoppedOnRequestCountsOnlyTheIntervalsItRan) {
+  Scenario scenario = shortScenario(PlantKind::FullNonlinear, 1.0);
+  scenario.controller.limits.torque.setConstant(1e-9);
+  RunOptions options;
+  int calls = 0;
+  options.on_control_instant = [&](double, const ConstVectorRef&, const ConstVectorRef&, const VecX&, const Vec3&) {
+    return ++calls == 4;  // at instant k = 3
+  };
+  const SimulationResult result = simulate(model(), scenario, options);
+  ASSERT_TRUE(result.stopped_on_request);
+  EXPECT_NEAR(result.end_time, 3.0 * scenario.controller.period, 1e-12);
+  EXPECT_EQ(result.torques.saturated_fraction, 1.0);
+  for (const ActuatorSummary& actuator : result.torques.actuators)
+    EXPECT_EQ(actuator.saturated_fraction, 1.0) << actuator.name;
+}
+
 }  // namespace
 }  // namespace srw
