@@ -82,6 +82,19 @@ double completeRunTime(const std::vector<std::string>& command) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
 }
 
+// Wall time from spawning the app to its exit after parsing `--help` [s]:
+// the start-up (loading the executable and its libraries, static
+// initialisers) before main can install the signal thread. A signal in that
+// window ends any program by the default action, so the kills are placed
+// after it. The start-up is 0.1 s in Release on an idle machine but 0.3-0.6 s
+// under AddressSanitizer on a loaded one (measured, `make sanitize`); the
+// worst of three runs is taken.
+double startUpTime(const std::string& executable) {
+  double worst = 0.0;
+  for (int i = 0; i < 3; ++i) worst = std::max(worst, completeRunTime({executable, "--help"}));
+  return worst;
+}
+
 // The output of an earlier run: the workbench's marker and a sentinel.
 void makeEarlierOutput(const fs::path& dir) {
   fs::remove_all(dir);
@@ -102,16 +115,19 @@ std::vector<std::string> leftovers(const fs::path& parent) {
 }
 
 // Kills `command` (its output directory `output`) `count` times at seeded
-// moments in [0.05 s, min(max_delay, 0.8 T)], T the wall time of a complete
-// run measured first (so the kills land inside the run on a fast machine and
-// a slow one alike), alternating SIGINT and SIGTERM; returns how many kills
-// arrived while the app was still running.
+// moments in [S, max(S, min(max_delay, 0.8 T))], S twice the start-up time
+// (at least 0.05 s) and T the wall time of a complete run, both measured
+// first (so the kills land inside the run, after main has started, on a fast
+// machine and a slow one alike), alternating SIGINT and SIGTERM; returns how
+// many kills arrived while the app was still running.
 int killBattery(const std::vector<std::string>& command, const fs::path& output, const std::string& new_file,
                 unsigned seed, int count, double max_delay) {
   makeEarlierOutput(output);
+  const double earliest = std::max(0.05, 2.0 * startUpTime(command[0]));
   const double complete = completeRunTime(command);
   std::mt19937 random(seed);
-  std::uniform_real_distribution<double> moment(0.05, std::max(0.06, std::min(max_delay, 0.8 * complete)));
+  std::uniform_real_distribution<double> moment(earliest,
+                                                std::max(earliest + 0.01, std::min(max_delay, 0.8 * complete)));
   int interrupted = 0;
   for (int i = 0; i < count; ++i) {
     makeEarlierOutput(output);
