@@ -15,6 +15,18 @@ target_compile_definitions(srw_test_support INTERFACE
   SRW_CHECK_URDF="$<$<BOOL:${SRW_CHECK_URDF}>:${SRW_CHECK_URDF}>")
 target_link_libraries(srw_test_support INTERFACE GTest::gtest_main)
 
+# Per-test time limit [s]. Under AddressSanitizer + UndefinedBehaviorSanitizer
+# (`make sanitize`) the CPU-bound tests run about 20x slower (measured:
+# ClosedChain.MomentumConservedAndLoopsClosedOverAMinuteWithJointTorques,
+# 1.6 CPU-s in Release, 35.6 under the sanitizers), so the slowest ones
+# (the srtune tests, 100 s in Release) would pass 900 s; there the limit
+# stays a guard against a hang, not a speed test.
+if(SRW_SANITIZE)
+  set(SRW_TEST_TIMEOUT 3600)
+else()
+  set(SRW_TEST_TIMEOUT 900)
+endif()
+
 # srw_add_test_folder(<folder under tests/> <libraries...>)
 function(srw_add_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${folder}/test_*.cpp)
@@ -41,7 +53,7 @@ function(srw_add_test_folder folder)
       endif()
     endforeach()
     gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_MODE PRE_TEST
-                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SRW_TEST_TIMEOUT})
   endforeach()
 endfunction()
 
