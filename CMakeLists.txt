@@ -21,6 +21,15 @@ option(SRW_FUZZ "Build the libFuzzer targets (fuzz/, needs clang)" OFF)
 if(SRW_SANITIZE OR SRW_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops trusting glibc's 16-byte malloc alignment and
+  # allocates through its own offsetting allocator, while libompl (built
+  # without ASan) uses malloc/free. Eigen's inline templates are shared across
+  # the two (the dynamic linker binds OMPL's JacobiSVD<MatrixXd>::allocate to
+  # ours), so OMPL's ProjectionMatrix::ComputeRandom freed our block with
+  # free(): ASan "bad-free" in the planner tests. Eigen needs 16 bytes here
+  # (no -march, SSE2 only) and ASan's malloc gives them on x86-64 (checked:
+  # 0 of 4999 blocks were not), so both sides can use malloc/free.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(SRW_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
