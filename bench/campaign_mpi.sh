@@ -33,8 +33,10 @@ measure "threads 2" "$app" --threads 2
 measure "processes 2" "$app" --processes 2 --threads 1
 if [ -n "$mpirun" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-  measure "mpirun -np 1, threads 2" "$mpirun" -np 1 --oversubscribe "$app" --threads 2
-  measure "mpirun -np 2, threads 1" "$mpirun" -np 2 --oversubscribe "$app" --threads 1
+  # OpenMPI binds each rank to one core by default (np <= 2): a rank's
+  # threads would then share that core. Unbound, like the forked processes.
+  measure "mpirun -np 1, threads 2" "$mpirun" -np 1 --oversubscribe --bind-to none "$app" --threads 2
+  measure "mpirun -np 2, threads 1" "$mpirun" -np 2 --oversubscribe --bind-to none "$app" --threads 1
 else
   echo "mpirun not found: no MPI figures"
 fi

@@ -548,6 +548,22 @@ std::vector<GraspCombination> bestCombinations(const GraspProblem& problem, cons
     }
     return m == 1;
   };
+  // A pair of arms none of whose postures are compatible rules out every
+  // combination. Proving that pair by pair costs choices_a x choices_b
+  // checks, where the depth-first search below would first check every
+  // compatible pair of the arms before it (3x the checks with three arms
+  // when only the last two clash). Compatible pairs are found at once (the
+  // best-scored postures first), and every answer lands in the memo the
+  // search reads, so the result is the same.
+  for (int a = 0; a < arms; ++a)
+    for (int b = a + 1; b < arms; ++b) {
+      bool any = false;
+      for (int i = 0; i < choices[a] && !any; ++i) {
+        if (problem.deadline.expired()) return {};
+        for (int j = 0; j < choices[b] && !any; ++j) any = compatible(a, i, b, j);
+      }
+      if (!any) return {};
+    }
   std::vector<double> best_remaining(arms + 1, 0.0);
   for (int a = arms - 1; a >= 0; --a) best_remaining[a] = best_remaining[a + 1] + score(a, 0);
 
