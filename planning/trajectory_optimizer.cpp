@@ -279,7 +279,7 @@ OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, co
       result.stalled = true;
       result.status = "stalled: no cost term of the cheapest feasible point improved by more than " +
                       std::to_string(options.stall_improvement) + " (relative) in " +
-                      std::to_string(options.stall_iterations) + " iterations; that point kept";
+                      std::to_string(options.stall_iterations) + " feasible iterates; that point kept";
     } else {
       result.status += " (the cheapest feasible point it passed kept)";
     }

@@ -83,7 +83,7 @@ struct OptimizerResult {
   std::string status;          ///< Ipopt's return status in words
   int iterations = 0;
   double time = 0.0;           ///< [s] wall time
-  VecX x;                      ///< the last iterate
+  VecX x;                      ///< the last iterate, or the cheapest feasible point (best_feasible_kept)
   double cost = 0.0;
   double max_violation = 0.0;  ///< of the constraints and bounds at x
   int evaluations = 0;         ///< value evaluations
