@@ -284,8 +284,7 @@ OptimizerResult optimize(DifferentiableProblem& problem, const VecX& x_lower, co
       result.status += " (the cheapest feasible point it passed kept)";
     }
   }
-  result.converged =
-      (status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level) && result.feasible;
+  result.converged = certified && result.feasible;
   result.time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
