@@ -14,6 +14,10 @@ target_compile_definitions(srw_test_support INTERFACE
   SRW_APPS_DIR="${PROJECT_BINARY_DIR}/apps"
   SRW_CHECK_URDF="$<$<BOOL:${SRW_CHECK_URDF}>:${SRW_CHECK_URDF}>")
 target_link_libraries(srw_test_support INTERFACE GTest::gtest_main)
+if(SRW_SANITIZE)
+  # tests/support/wall_time.hpp: wall-clock budgets scale in this build.
+  target_compile_definitions(srw_test_support INTERFACE SRW_SANITIZED_BUILD=1)
+endif()
 
 # Per-test time limit [s]. Under AddressSanitizer + UndefinedBehaviorSanitizer
 # (`make sanitize`) the CPU-bound tests run about 20x slower (measured:

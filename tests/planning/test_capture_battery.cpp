@@ -23,6 +23,7 @@
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -44,7 +45,7 @@ TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
     for (unsigned seed : {1u, 2u}) {
       CapturePlannerOptions options;
       options.seed = seed;
-      options.time_budget = 120.0;  // not what is tested here: a loaded machine must not turn it into a status
+      options.time_budget = testing::wallTimeBudget(120.0);  // not what is tested here: a loaded machine must not turn it into a status
       plans.push_back(planCapture(model, bc.target, bc.start, options));
     }
     for (std::size_t s = 0; s < plans.size(); ++s) {

@@ -22,6 +22,7 @@
 #include "tests/support/capture_battery.hpp"
 #include "tests/support/driven_motion.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -45,7 +46,7 @@ const Planned& planFor(const std::string& file, BaseMode mode = BaseMode::Free, 
     CapturePlannerOptions options;
     options.base_mode = mode;
     options.seed = seed;
-    options.time_budget = 60.0;  // generous: the tests check outcomes, the benchmark times them
+    options.time_budget = testing::wallTimeBudget(60.0);  // generous: the tests check outcomes, the benchmark times them
     slot->plan = planCapture(robot(), slot->target, stowed(), options);
   }
   return *slot;
@@ -160,7 +161,7 @@ TEST(CapturePlanner, SameSeedSamePlan) {
   // A second, separate run with the same seed (not the cached one).
   const CaptureTarget target = loadCaptureTarget(robot(), SRW_DATA_DIR "/targets/capture_reference.yaml");
   CapturePlannerOptions options;
-  options.time_budget = 60.0;
+  options.time_budget = testing::wallTimeBudget(60.0);
   const CapturePlan second = planCapture(robot(), target, stowed(), options);
   ASSERT_EQ(second.status, PlanStatus::Success);
   ASSERT_EQ(second.plan_samples.time.size(), first.plan.plan_samples.time.size());

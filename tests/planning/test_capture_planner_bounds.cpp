@@ -25,6 +25,7 @@
 #include "tests/support/documented_figures.hpp"
 #include "tests/support/driven_motion.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -60,7 +61,7 @@ struct FreeBasePlan {
 const FreeBasePlan& referencePlan() {
   static const FreeBasePlan planned = [] {
     FreeBasePlan p;
-    p.options.time_budget = 60.0;  // generous: outcomes are tested, the benchmark times it
+    p.options.time_budget = testing::wallTimeBudget(60.0);  // generous: outcomes are tested, the benchmark times it
     p.target = loadCaptureTarget(robot(), SRW_DATA_DIR "/targets/capture_reference.yaml");
     p.plan = planCapture(robot(), p.target, stowed(), p.options);
     return p;

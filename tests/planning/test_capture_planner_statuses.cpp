@@ -34,6 +34,7 @@
 #include "planning/capture_planner.hpp"
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -315,7 +316,7 @@ TEST(CapturePlannerStatuses, StartBeyondTheElbowFoldFromEveryGraspIsNoPathWithin
   // [s]: the search would find nothing in any time. The budget covers the
   // whole call, so it must leave the goal stage (~0.1 s alone) room on a
   // loaded machine: with 0.2 s the goal stage ran out under load 10.
-  options.time_budget = 2.0;
+  options.time_budget = testing::wallTimeBudget(2.0);
   const CapturePlan plan = planCapture(model, referenceTarget(), start, options);
   EXPECT_EQ(plan.status, PlanStatus::NoPathWithinBudget) << planStatusName(plan.status) << ": " << plan.message;
   EXPECT_FALSE(plan.trajectory);
@@ -336,7 +337,7 @@ TEST(CapturePlannerStatuses, StartBeyondTheElbowFoldFromEveryGraspIsNoPathWithin
   // the start's side of the band, not the options, that leaves none. (One
   // Ipopt iteration: the outcome after sampling does not matter here.)
   CapturePlannerOptions control = options;
-  control.time_budget = 20.0;
+  control.time_budget = testing::wallTimeBudget(20.0);
   control.optimizer.max_iterations = 1;
   const CapturePlan reachable = planCapture(model, referenceTarget(), stowed(), control);
   EXPECT_NE(reachable.status, PlanStatus::NoPathWithinBudget) << reachable.message;
@@ -367,7 +368,7 @@ TEST(CapturePlannerStatuses, TimeBudgetBoundsTheWholeCall) {
       EXPECT_NE(plan.message.find("ran out in"), std::string::npos);
       EXPECT_EQ(plan.trajectory, nullptr);
     }
-    EXPECT_LE(plan.times.total, budget + 0.5 + 0.5 * budget);
+    EXPECT_LE(plan.times.total, budget + testing::kWallTimeScale * (0.5 + 0.5 * budget));
   }
 }
 

@@ -14,6 +14,7 @@
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -71,6 +72,7 @@ TEST(GraspSet, TheOutcomeAndTheGoalDoNotDependOnTheSeedOrTheThreads) {
     CapturePlannerOptions options;
     options.seed = seed;
     options.threads = seed % 2 ? 1 : 2;
+    options.time_budget = testing::wallTimeBudget(20.0);
     // The goal stage only: a budget that ends the plan in the sampling stage
     // would still have found the goal; the full pipeline is run below.
     const CapturePlan plan = planCapture(robot(), target, stowed(), options);
@@ -198,7 +200,7 @@ TEST(GraspSet, AnExecutionThatFallsShortOfThePlanIsCaught) {
   options.execution.settle_time = 0.0;
   // The budget is not what is tested: a loaded machine must not turn it
   // into the status.
-  options.time_budget = 120.0;
+  options.time_budget = testing::wallTimeBudget(120.0);
   const CapturePlan plan = planCapture(robot(), referenceTarget(), stowed(), options);
   ASSERT_TRUE(plan.plan_clearance.clear);
   EXPECT_EQ(plan.status, PlanStatus::ExecutionNotVerified) << plan.message;

@@ -16,6 +16,7 @@
 #include "planning/sampling_planner.hpp"
 #include "tests/support/random_state.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -105,7 +106,7 @@ TEST(SamplingPlanner, FindsAPathWhereTheStraightLineCollides) {
 
   SamplingPlannerOptions options;
   options.seed = 7;
-  options.time_budget = 20.0;
+  options.time_budget = testing::wallTimeBudget(20.0);
   const SamplingPlanResult r = planJointPath(checker, planningBounds(model), start.q.tail(model.nj), goal.joints, options);
   ASSERT_TRUE(r.solved);
   ASSERT_GE(r.waypoints.size(), 3u);

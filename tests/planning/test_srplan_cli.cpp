@@ -5,6 +5,7 @@
 // and the executed motion is checked: tools on their handles, clearance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include "planning/so3.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -63,6 +65,9 @@ std::vector<std::string> srplan(const std::string& target, const std::string& ou
                                 const std::vector<std::string>& extra = {}) {
   std::vector<std::string> arguments = {target, "--robot", kRobot, "--start", kStowed, "--output", out, "--quiet"};
   arguments.insert(arguments.end(), extra.begin(), extra.end());
+  // The default budget (20 s) with room in Release; tests/support/wall_time.hpp.
+  if (testing::kWallTimeScale > 1.0 && std::find(extra.begin(), extra.end(), "--time-budget") == extra.end())
+    arguments.insert(arguments.end(), {"--time-budget", std::to_string(testing::wallTimeBudget(20.0))});
   return arguments;
 }
 

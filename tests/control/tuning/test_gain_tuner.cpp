@@ -13,6 +13,7 @@
 #include "control/tuning/gain_tuner.hpp"
 #include "control/tuning/tuning_objective.hpp"
 #include "tests/support/expect_documented.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -36,7 +37,7 @@ TuningSettings smallSearch(int evaluations) {
   s.global_algorithm = "GN_CRS2_LM";
   s.local_algorithm = "LN_BOBYQA";
   s.max_evaluations = evaluations;
-  s.max_wall_time = 600.0;
+  s.max_wall_time = testing::wallTimeBudget(600.0);
   s.threads = 2;
   s.seed = 7;
   s.evaluation_duration = 12.0;  // the default gains settle by 10.3 s
@@ -70,7 +71,7 @@ TEST(PaperLaw, TunedGainsSettleFasterThanTheDefaultsAndThanTheBestScalarK) {
   settings.global_algorithm = "none";
   settings.local_algorithm = "LN_BOBYQA";
   settings.max_evaluations = 300;
-  settings.max_wall_time = 600.0;
+  settings.max_wall_time = testing::wallTimeBudget(600.0);
   settings.threads = 2;
   settings.evaluation_duration = 12.0;
   const TuningResult result = tuneGains(model, paper().scenario, settings);

@@ -15,6 +15,7 @@
 #include "core/robot_file.hpp"
 #include "core/rotation.hpp"
 #include "tests/support/expect_documented.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -221,7 +222,7 @@ TEST(TimeOptimal, OnASmallRobotTheManoeuvreHoldsBetweenTheNodes) {
   const Model& model = loaded.model;
   TimeOptimalOptions options;
   options.nodes = 128;  // fine enough that the limits hold between the nodes to a few percent
-  options.max_wall_time = 120.0;
+  options.max_wall_time = testing::wallTimeBudget(120.0);
   const TimeOptimalResult optimal = timeOptimalManeuver(model, loaded.scenario, options);
   ASSERT_TRUE(optimal.attempted) << optimal.status;
   ASSERT_FALSE(optimal.positions.empty()) << optimal.status;

@@ -19,6 +19,7 @@
 #include "tests/support/expect_documented.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -83,7 +84,8 @@ TEST_F(SrtuneCli, ShapedTuningSettlesWithinTheIssuesRatioOfThePhysicalLimitAndSr
   // on a loaded machine).
   tuning.replace(tuning.find("max_evaluations: 1600"), 21,
                  "max_evaluations: " + std::to_string(documented::kSrtuneTestBudget));
-  tuning.replace(tuning.find("max_wall_time: 600"), 18, "max_wall_time: 900");
+  tuning.replace(tuning.find("max_wall_time: 600"), 18,
+                 "max_wall_time: " + std::to_string(static_cast<int>(testing::wallTimeBudget(900.0))));
   const std::string tuning_file = write("tuning.yaml", tuning);
   const fs::path output = directory_ / "tuned";
   const RunResult r = run(kSrtune, {kPaper, "--tuning", tuning_file, "--output", output.string(), "--seed", "3"});
