@@ -129,4 +129,69 @@ Vec3 systemCenterOfMass(const Model& model, BaseMotionData& data, const ConstVec
   return q.head<3>() + baseRotation(q) * data.c_B;
 }
 
+void armChainKinematics(const Model& model, int arm_index, const ConstVectorRef& arm_joints, ArmChainKinematics& out) {
+  const Arm& a = model.arms[arm_index];
+  const int n = static_cast<int>(a.bodies.size());
+  // Fixed-size scratch on the stack: this runs in the grasp search's inner
+  // loop, where a heap allocation per call would cost more than the sums.
+  constexpr int kLongest = 64;
+  if (n > kLongest) throw std::invalid_argument("armChainKinematics: an arm has more than 64 joints");
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+  Vec3 origin[kLongest], axis[kLongest], first_moment[kLongest];
+  double mass[kLongest];
+  for (int i = 0; i < n; ++i) {
+    const Body& body = model.bodies[a.bodies[i]];
+    const Mat3 R_J = body.R_PJ_is_identity ? R : Mat3(R * body.R_PJ);
+    p = p + R * body.p_PJ;
+    rotateAboutJoint(body, R_J, arm_joints[i], R, axis[i]);
+    origin[i] = p;
+    mass[i] = body.mass;
+    first_moment[i] = body.mass * (p + R * body.p_LCm);
+  }
+  out.X_BT.setIdentity();
+  out.X_BT.linear() = R;
+  out.X_BT.translation() = p + R * a.p_LTool;
+  out.J_BT.resize(6, n);
+  out.J_S.resize(3, n);
+  Vec3 suffix_moment = Vec3::Zero();
+  double suffix_mass = 0.0;
+  for (int i = n - 1; i >= 0; --i) {
+    suffix_moment += first_moment[i];
+    suffix_mass += mass[i];
+    out.J_BT.col(i).head<3>() = axis[i].cross(out.X_BT.translation() - origin[i]);
+    out.J_BT.col(i).tail<3>() = axis[i];
+    out.J_S.col(i) = axis[i].cross(suffix_moment - suffix_mass * origin[i]);
+  }
+  out.S_B = suffix_moment;
+}
+
+Vec3 firstMomentWithoutArm(const Model& model, int arm, const ConstVectorRef& joints) {
+  const Body& base = model.bodies[0];
+  Vec3 S_rest = base.mass * base.p_LCm;
+  ArmChainKinematics chain;
+  for (std::size_t b = 0; b < model.arms.size(); ++b) {
+    if (static_cast<int>(b) == arm) continue;
+    const Arm& other = model.arms[b];
+    armChainKinematics(model, static_cast<int>(b),
+                       joints.segment(other.first_joint, static_cast<Eigen::Index>(other.bodies.size())), chain);
+    S_rest += chain.S_B;
+  }
+  return S_rest;
+}
+
+void armToolWithRecoil(const Model& model, int arm, const Mat3& R_IB, const Vec3& c_I, const Vec3& S_rest,
+                       const ConstVectorRef& arm_joints, ArmChainKinematics& chain, Eigen::Isometry3d& X_IT,
+                       Matrix6X& J_IT) {
+  armChainKinematics(model, arm, arm_joints, chain);
+  const double m = model.total_mass;
+  const Vec3 p_IB = c_I - R_IB * (S_rest + chain.S_B) / m;
+  X_IT.setIdentity();
+  X_IT.linear() = R_IB * chain.X_BT.linear();
+  X_IT.translation() = p_IB + R_IB * chain.X_BT.translation();
+  J_IT.resize(6, chain.J_BT.cols());
+  J_IT.topRows<3>() = R_IB * (chain.J_BT.topRows<3>() - chain.J_S / m);
+  J_IT.bottomRows<3>() = R_IB * chain.J_BT.bottomRows<3>();
+}
+
 }  // namespace srw

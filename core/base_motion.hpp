@@ -38,6 +38,7 @@
 /// (`updateArm`), which keeps finite differences over all joints cheap.
 /// Cost: O(bodies) with suffix sums along each arm. Base frame B at the
 /// origin throughout (the relations are independent of the base pose).
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "core/model.hpp"
@@ -101,5 +102,49 @@ VecX configurationWithCenterOfMass(const Model& model, BaseMotionData& data, con
 /// (tested); the planner takes this one so that placing the base by c_I
 /// (configurationWithCenterOfMass) uses the very sums c_I came from.
 Vec3 systemCenterOfMass(const Model& model, BaseMotionData& data, const ConstVectorRef& q);
+
+/// One arm's kinematics in base axes with the base origin at the origin
+/// (workspace and intermediate result of armToolWithRecoil): the tool frame
+/// X_BT, its Jacobian J_BT = [v; w] over the arm's joints (base fixed), and
+/// the arm's first moment S_B = sum_k m_k p_cm,k [kg m] with dS_B/dq_arm.
+struct ArmChainKinematics {
+  Eigen::Isometry3d X_BT = Eigen::Isometry3d::Identity();
+  Matrix6X J_BT;
+  Vec3 S_B = Vec3::Zero();
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J_S;
+};
+
+/// ArmChainKinematics of arm `arm` at its own joints `arm_joints` (size:
+/// the arm's joint count; at most 64).
+void armChainKinematics(const Model& model, int arm, const ConstVectorRef& arm_joints, ArmChainKinematics& out);
+
+/// The first moment of every body but arm `arm`'s, base axes, base origin at
+/// the origin: m_0 p_cm,0 plus the other arms' S_B at `joints` (size nj;
+/// arm `arm`'s entries are not read) [kg m]. The fixed part of
+/// armToolWithRecoil's base placement.
+Vec3 firstMomentWithoutArm(const Model& model, int arm, const ConstVectorRef& joints);
+
+/// One arm's tool frame in I and its Jacobian over that arm's joints with
+/// the base placed by the centre of mass, the other arms fixed.
+///
+/// Zero linear momentum keeps the system centre of mass at c_I; with the
+/// base attitude R_IB held (the grasp-set search's assumption: the attitude
+/// the start has) the base origin is
+///   p_IB = c_I - R_IB (S_rest + S_B(q)) / m,
+/// m the robot's total mass, S_rest = firstMomentWithoutArm (fixed) and
+/// S_B(q) this arm's first moment. Then
+///   X_IT = (R_IB R_BT, p_IB + R_IB p_BT),
+///   J_IT = [R_IB (J_v - J_S / m); R_IB J_w],
+/// the -J_S / m term being the base's recoil (the translation the arm's
+/// own motion gives the base); the angular rows have none since the
+/// attitude is held. Frames: I inertial, B base, T tool (link frame moved to
+/// the tool point); units m, rad, and J_IT [m/rad; 1]. Equal to
+/// configurationWithCenterOfMass followed by forward kinematics at the
+/// whole joint vector (tested, and the Jacobian against central
+/// differences). The hot loop of the grasp-set search: no allocation once
+/// `chain` and `J_IT` have their sizes, O(arm bodies).
+void armToolWithRecoil(const Model& model, int arm, const Mat3& R_IB, const Vec3& c_I, const Vec3& S_rest,
+                       const ConstVectorRef& arm_joints, ArmChainKinematics& chain, Eigen::Isometry3d& X_IT,
+                       Matrix6X& J_IT);
 
 }  // namespace srw

@@ -1,5 +1,6 @@
 #include "planning/grasp_set.hpp"
 
+#include "core/base_motion.hpp"
 #include "core/kinematics.hpp"
 
 #include <Eigen/Cholesky>
@@ -16,51 +17,6 @@ namespace srw {
 namespace {
 
 constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
-using Matrix3X = Eigen::Matrix<double, 3, Eigen::Dynamic>;
-
-// One arm's kinematics in base axes with the base frame at the origin: the
-// tool frame, its Jacobian [v; w] over the arm's joints, and the arm's first
-// moment S = sum m_k p_cm,k with its Jacobian dS/dq.
-struct ArmChain {
-  Eigen::Isometry3d X_BT = Eigen::Isometry3d::Identity();
-  Matrix6X J;
-  Vec3 S = Vec3::Zero();
-  Matrix3X J_S;
-};
-
-void armChain(const Model& model, int arm, const VecX& arm_joints, ArmChain& out) {
-  const Arm& a = model.arms[arm];
-  const int n = static_cast<int>(a.bodies.size());
-  Mat3 R = Mat3::Identity();
-  Vec3 p = Vec3::Zero();
-  Vec3 origin[64], axis[64], first_moment[64];
-  double mass[64];
-  if (n > 64) throw std::invalid_argument("grasp set: an arm has more than 64 joints");
-  for (int i = 0; i < n; ++i) {
-    const Body& body = model.bodies[a.bodies[i]];
-    const Mat3 R_J = body.R_PJ_is_identity ? R : Mat3(R * body.R_PJ);
-    p = p + R * body.p_PJ;
-    rotateAboutJoint(body, R_J, arm_joints[i], R, axis[i]);
-    origin[i] = p;
-    mass[i] = body.mass;
-    first_moment[i] = body.mass * (p + R * body.p_LCm);
-  }
-  out.X_BT.setIdentity();
-  out.X_BT.linear() = R;
-  out.X_BT.translation() = p + R * a.p_LTool;
-  out.J.resize(6, n);
-  out.J_S.resize(3, n);
-  Vec3 suffix_moment = Vec3::Zero();
-  double suffix_mass = 0.0;
-  for (int i = n - 1; i >= 0; --i) {
-    suffix_moment += first_moment[i];
-    suffix_mass += mass[i];
-    out.J.col(i).head<3>() = axis[i].cross(out.X_BT.translation() - origin[i]);
-    out.J.col(i).tail<3>() = axis[i];
-    out.J_S.col(i) = axis[i].cross(suffix_moment - suffix_mass * origin[i]);
-  }
-  out.S = suffix_moment;
-}
 
 Vec3 rotationVector(const Mat3& R) {
   const Eigen::AngleAxisd angle_axis(R);
@@ -95,31 +51,18 @@ class ArmSolver {
     n_ = static_cast<int>(a.bodies.size());
     lower_ = problem.bounds.lower.segment(first_, n_);
     upper_ = problem.bounds.upper.segment(first_, n_);
-    other_moment_.setZero();
-    for (std::size_t b = 0; b < model_.arms.size(); ++b) {
-      if (static_cast<int>(b) == arm) continue;
-      const Arm& other = model_.arms[b];
-      ArmChain chain;
-      armChain(model_, static_cast<int>(b), problem.start_joints.segment(other.first_joint, other.bodies.size()), chain);
-      other_moment_ += chain.S;
-    }
+    other_moment_ = firstMomentWithoutArm(model_, arm, problem.start_joints);
   }
 
   int size() const { return n_; }
   const VecX& lower() const { return lower_; }
   const VecX& upper() const { return upper_; }
 
-  // Tool pose in I and its Jacobian over the arm's joints (recoil included).
+  // Tool pose in I and its Jacobian over the arm's joints, the base placed
+  // by the centre of mass with the other arms at their start (its recoil is
+  // in the Jacobian).
   void tool(const VecX& joints, Eigen::Isometry3d& X_IT, Matrix6X& J) {
-    armChain(model_, arm_, joints, chain_);
-    const double m = model_.total_mass;
-    const Vec3 p_IB = c_I_ - R_IB_ * (other_moment_ + chain_.S) / m;
-    X_IT.setIdentity();
-    X_IT.linear() = R_IB_ * chain_.X_BT.linear();
-    X_IT.translation() = p_IB + R_IB_ * chain_.X_BT.translation();
-    J.resize(6, n_);
-    J.topRows<3>() = R_IB_ * (chain_.J.topRows<3>() - chain_.J_S / m);
-    J.bottomRows<3>() = R_IB_ * chain_.J.bottomRows<3>();
+    armToolWithRecoil(model_, arm_, R_IB_, c_I_, other_moment_, joints, chain_, X_IT, J);
   }
 
   // Into the bounds: by 2 pi where that fits, else clamped.
@@ -238,7 +181,7 @@ class ArmSolver {
   int first_ = 0, n_ = 0;
   VecX lower_, upper_;
   Vec3 other_moment_;
-  ArmChain chain_;
+  ArmChainKinematics chain_;
   Matrix6X J_, J_trial_, Ja_;
   VecX trial_;
 };
