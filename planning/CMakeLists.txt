@@ -19,6 +19,7 @@ add_library(srw_planning
   trajectory_optimizer.cpp
   trajectory_figures.cpp
   execution_check.cpp
+  capture_stages.cpp
   capture_planner.cpp
   plan_report.cpp
   plan_cost.cpp

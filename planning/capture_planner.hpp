@@ -18,9 +18,16 @@
 ///    (time scaling) until every joint torque (and, held, the base torque)
 ///    is within its limit times a safety factor.
 /// 4. Verification: the final trajectory's clearance by the continuous
-///    motion check at the base pose the motion produces; the tool errors at
-///    the end; if the clearance fails, one more optimisation with the margin
-///    raised by the shortfall.
+///    motion check at the base pose the motion produces, then the
+///    executor's run of it; a motion that falls short of the margin is
+///    optimised again (at most twice per warm start) with clearance rows
+///    where it came closest and, executed, the margin raised by the
+///    shortfall.
+///
+/// Each stage is a function of one fixed set-up and the earlier stages'
+/// results, returning its own result type (capture_stages.hpp: StartCheck,
+/// GoalSet, SamplingResult, OptimisedTrajectory, Verification); planCapture
+/// composes them and records them in the CapturePlan.
 ///
 /// Base modes: `free` (the default: the base is left alone, no attitude
 /// control during the capture, so nothing is spent and the plan's own
@@ -143,8 +150,8 @@ struct CapturePlan {
 
   std::unique_ptr<JointPath> trajectory;  ///< the plan (null unless Success or OptimizerNotConverged)
   bool fallback = false;                  ///< the trajectory is the time-parameterised sampled path
-  SamplingPlanResult sampling;
-  OptimizerResult optimizer;
+  SamplingPlanResult sampling;     ///< the sampling stage's OMPL run (its own status name in sampling.status)
+  OptimizerResult optimizer;       ///< the optimisation stage's last Ipopt run
   int optimizer_runs = 0;
   /// The warm start the result came from: 0 the sampled path, 1 straight to
   /// the pre-grasp (when clear), 2 a second sampled path; -1 none ran.

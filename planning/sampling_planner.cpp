@@ -188,6 +188,7 @@ SamplingPlanResult planJointPath(ConfigurationChecker& checker, const JointBound
   const ob::PlannerStatus status = setup.solve(ob::timedPlannerTerminationCondition(options.time_budget));
   const auto t1 = std::chrono::steady_clock::now();
   result.planning_time = std::chrono::duration<double>(t1 - t0).count();
+  result.status = status.asString();
   {
     ob::PlannerData data(si);
     setup.getPlanner()->getPlannerData(data);

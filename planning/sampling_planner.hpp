@@ -35,7 +35,11 @@ struct SamplingPlannerOptions {
 };
 
 struct SamplingPlanResult {
-  bool solved = false;
+  bool solved = false;          ///< OMPL found an exact solution (an approximate one is not a path to the goal)
+  /// OMPL's own ompl::base::PlannerStatus, as it names it ("Exact
+  /// solution", "Approximate solution", "Timeout", "Invalid start", ...);
+  /// empty when OMPL did not run.
+  std::string status;
   std::vector<VecX> waypoints;  ///< start ... goal (simplified)
   int raw_waypoints = 0;        ///< before simplification
   int tree_states = 0;          ///< states the planner stored (PlannerData vertices)
@@ -46,7 +50,8 @@ struct SamplingPlanResult {
 };
 
 /// Plans from `start` to `goal` (both size nj, inside the bounds, and valid).
-/// Unsolved within the budget: solved = false, waypoints empty.
+/// Unsolved within the budget: solved = false, waypoints empty, status OMPL's
+/// ("Timeout" when the budget ran out).
 SamplingPlanResult planJointPath(ConfigurationChecker& checker, const JointBounds& bounds, const VecX& start,
                                  const VecX& goal, const SamplingPlannerOptions& options);
 

@@ -1,0 +1,751 @@
+#include "planning/capture_stages.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "core/kinematics.hpp"
+#include "core/parallel.hpp"
+#include "core/rotation.hpp"
+#include "planning/configuration_checker.hpp"
+
+namespace srw {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A reference for the optimiser's warm start: the sampled polyline over
+// [0, t_switch] and the approach polyline over [t_switch, T], each traversed
+// by arc length with a minimum-jerk profile (rest at both ends of a phase).
+class PhasedPolyline : public JointPath {
+ public:
+  PhasedPolyline(std::vector<VecX> first, std::vector<VecX> second, double t_switch, double duration)
+      : phases_{std::move(first), std::move(second)}, t_switch_(t_switch), duration_(duration) {}
+  double duration() const override { return duration_; }
+  void evaluate(double t, VecX& position, VecX& rate, VecX& acceleration) const override {
+    const int phase = t <= t_switch_ ? 0 : 1;
+    const double begin = phase == 0 ? 0.0 : t_switch_, end = phase == 0 ? t_switch_ : duration_;
+    const double tau = std::clamp((t - begin) / std::max(end - begin, 1e-12), 0.0, 1.0);
+    const double s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+    position = along(phases_[phase], s);
+    rate.setZero(position.size());
+    acceleration.setZero(position.size());
+  }
+  std::vector<double> knotTimes() const override { return {0.0, t_switch_, duration_}; }
+  std::unique_ptr<JointPath> timeScaled(double factor) const override {
+    return std::make_unique<PhasedPolyline>(phases_[0], phases_[1], t_switch_ * factor, duration_ * factor);
+  }
+
+ private:
+  static VecX along(const std::vector<VecX>& points, double s) {
+    if (points.size() == 1) return points.front();
+    std::vector<double> cumulative{0.0};
+    for (std::size_t i = 1; i < points.size(); ++i)
+      cumulative.push_back(cumulative.back() + (points[i] - points[i - 1]).norm());
+    const double target = s * cumulative.back();
+    for (std::size_t i = 1; i < points.size(); ++i)
+      if (target <= cumulative[i] || i + 1 == points.size()) {
+        const double length = cumulative[i] - cumulative[i - 1];
+        const double f = length > 0.0 ? std::clamp((target - cumulative[i - 1]) / length, 0.0, 1.0) : 1.0;
+        return points[i - 1] + f * (points[i] - points[i - 1]);
+      }
+    return points.back();
+  }
+  std::vector<VecX> phases_[2];
+  double t_switch_, duration_;
+};
+
+double maxJointTravel(const CaptureSetup& setup, const std::vector<VecX>& points) {
+  VecX travel = VecX::Zero(setup.model->nj);
+  for (std::size_t i = 1; i < points.size(); ++i) travel += (points[i] - points[i - 1]).cwiseAbs();
+  return (travel.array() / setup.rate_limit.array()).maxCoeff();  // [s] at the rate limit
+}
+
+// The sampled path, then the approach.
+std::vector<VecX> fallbackWaypoints(const GoalSet& goals, const SamplingResult& sampling) {
+  std::vector<VecX> waypoints = sampling.path.waypoints;
+  waypoints.insert(waypoints.end(), goals.approach_path.begin() + 1, goals.approach_path.end());
+  return waypoints;
+}
+
+// Slows a path down until its torques (and rates) are within the limits
+// times the safety factor. Torques scale as 1/s^2 (no gravity).
+std::unique_ptr<JointPath> withinLimits(const CaptureSetup& setup, const JointPath& path, BaseMode mode,
+                                        double& factor) {
+  const Model& model = *setup.model;
+  const CapturePlannerOptions& options = *setup.options;
+  const TrajectorySamples s =
+      sampleTrajectory(model, path, mode, setup.placement.R_IB, setup.placement.c_I, 4, 100, 1);
+  const TrajectoryFigures f = trajectoryFigures(model, s, mode);
+  factor = 1.0;
+  for (std::size_t k = 0; k < s.time.size(); ++k) {
+    factor = std::max(factor, (s.joint_rates[k].cwiseAbs().array() / setup.rate_limit.array()).maxCoeff());
+    const VecX& tau = f.joint_torque[k];
+    factor = std::max(
+        factor, std::sqrt((tau.cwiseAbs().array() / (options.torque_safety * setup.torque_limit.array())).maxCoeff()));
+    if (mode == BaseMode::Held)
+      factor = std::max(factor, std::sqrt(f.base_torque_held[k].cwiseAbs().maxCoeff() /
+                                          (options.torque_safety * options.base_torque_limit)));
+  }
+  factor *= 1.0 + 1e-9;
+  return path.timeScaled(factor);
+}
+
+// The instants (in the unscaled trajectory's time) where a checked motion
+// came closer than the verification margin plus one resolution: the local
+// minima of its per-sample clearance, at most 8 more per call, none within
+// 1 % of the duration of one already there.
+void addClosestInstants(const CaptureSetup& setup, const std::vector<double>& time,
+                        const std::vector<double>& per_sample, double factor, double duration,
+                        std::vector<double>& instants) {
+  const double threshold = setup.verificationMargin() + setup.options->resolution;
+  std::vector<std::pair<double, double>> minima;  // (clearance, time)
+  for (std::size_t k = 1; k + 1 < per_sample.size() && k < time.size(); ++k)
+    if (per_sample[k] < threshold && per_sample[k] <= per_sample[k - 1] && per_sample[k] <= per_sample[k + 1])
+      minima.emplace_back(per_sample[k], time[k] / factor);
+  std::sort(minima.begin(), minima.end());
+  int added = 0;
+  for (const auto& [distance, t] : minima) {
+    if (added == 8) break;
+    if (!(t > 0.0 && t < duration)) continue;
+    bool near = false;
+    for (double existing : instants) near = near || std::abs(existing - t) < 0.01 * duration;
+    if (near) continue;
+    instants.push_back(t);
+    ++added;
+  }
+}
+
+// Another path to the pre-grasp: the sampling stage again with a seed
+// derived from the plan's (so the plan still depends on its seed alone).
+// OMPL's time is added to `time`.
+std::optional<std::vector<VecX>> resample(const CaptureSetup& setup, const GoalSet& goals, double& time) {
+  if (setup.deadline.remaining() <= 0.0) return std::nullopt;
+  const CapturePlannerOptions& options = *setup.options;
+  CollisionChecker checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
+                           options.resolution);
+  SamplingPlannerOptions sampling;
+  sampling.planner = options.planner;
+  sampling.seed = options.seed * 2654435761u + 1u;
+  sampling.time_budget = 0.25 * setup.deadline.remaining();
+  const SamplingPlanResult other = planJointPath(checker, setup.bounds, setup.start_joints, goals.pregrasp_joints, sampling);
+  time += other.planning_time + other.simplification_time;
+  if (!other.solved) return std::nullopt;
+  return other.waypoints;
+}
+
+// The straight approach, computed from the grasp backwards: all tools move
+// back along their approach directions together, 1 cm per step.
+bool approachPath(const CaptureSetup& setup, Data& data, BaseMotionData& base, const VecX& grasp,
+                  CollisionChecker& grasp_checker, CollisionChecker& full_checker, std::vector<VecX>& path,
+                  std::string& problem) {
+  const Model& model = *setup.model;
+  const CaptureTarget& target = *setup.target;
+  double longest = 0.0;
+  for (const Handle& h : target.handles) longest = std::max(longest, h.standoff);
+  const int steps = std::max(2, static_cast<int>(std::ceil(longest / 0.01)));
+  std::vector<VecX> backwards{grasp};
+  VecX joints = grasp;
+  for (int k = 1; k <= steps; ++k) {
+    std::vector<std::optional<Eigen::Isometry3d>> goals(model.arms.size());
+    const double s = static_cast<double>(k) / steps;
+    for (const Handle& h : target.handles) {
+      Eigen::Isometry3d X = target.graspPose(h);
+      X.translation() -= s * h.standoff * target.approachDirection(h);
+      goals[h.arm] = X;
+    }
+    const IkResult r = solveRobotIk(model, data, base, setup.placement, goals, joints, setup.bounds);
+    if (!r.converged || (r.joints - joints).norm() > 0.5) {
+      problem = "the straight approach leaves the arms' reach or jumps between postures";
+      return false;
+    }
+    joints = r.joints;
+    backwards.push_back(joints);
+  }
+  path.assign(backwards.rbegin(), backwards.rend());
+  if (!full_checker.isValid(path.front())) {
+    problem = "the pre-grasp posture is closer than the margin";
+    return false;
+  }
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    if (!grasp_checker.isValid(path[i + 1]) || !grasp_checker.isMotionValid(path[i], path[i + 1])) {
+      problem = "the straight approach is not clear by the margin";
+      return false;
+    }
+  return true;
+}
+
+// A tool that would sit inside the target (or the base) at its grasp is a
+// fact about the handle, known before any posture is searched: the last
+// link's pose there is fixed by the grasp frame alone. Fills `goals` with
+// the refusal; false then.
+bool handlesClear(const CaptureSetup& setup, GoalSet& goals) {
+  const Model& model = *setup.model;
+  const CaptureTarget& target = *setup.target;
+  const CollisionModel& full = *setup.full;
+  BaseMotionData base(model);
+  CollisionData cd(full);
+  updatePlacements(full, cd,
+                   configurationWithCenterOfMass(model, base, setup.placement.R_IB, setup.placement.c_I,
+                                                 setup.start_joints));
+  const int target_object = full.objectIndex(target.geometry.name);
+  for (const Handle& h : target.handles) {
+    const Arm& arm = model.arms[h.arm];
+    const int tool_body = arm.bodies.back();
+    Eigen::Isometry3d X_IL = target.graspPose(h);
+    X_IL.translation() -= X_IL.linear() * arm.p_LTool;
+    placeBody(full, cd, tool_body, X_IL);
+    for (int o = 0; o < static_cast<int>(full.objects().size()); ++o) {
+      if (full.objects()[o].body != tool_body) continue;
+      for (int other : {target_object, full.objectIndex(model.bodies[0].name)}) {
+        const int pair = full.pairIndex(o, other);
+        if (other < 0 || pair < 0) continue;
+        const PairDistance d = pairDistance(full, cd, pair);
+        if (d.distance < -setup.options->penetration_tolerance) {
+          goals.status = PlanStatus::HandlePenetrates;
+          goals.unreachable_arm = h.arm;
+          goals.message = "the handle of " + arm.name + " puts its tool " + std::to_string(-d.distance) +
+                          " m inside " + full.objects()[other].name + " at the grasp (" + full.pairName(pair) +
+                          "): move the handle's point out along its approach";
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+double CaptureSetup::verificationMargin() const { return std::max(0.0, planning_margin - options->resolution); }
+
+std::string CaptureSetup::budgetMessage(const std::string& stage) const {
+  return "the time budget (" + std::to_string(options->time_budget) + " s) ran out in " + stage;
+}
+
+void CaptureSetup::progress(const std::string& message) const {
+  if (options->progress) options->progress(message);
+}
+
+CaptureSetup captureSetup(const Model& model, const CaptureTarget& target, const RobotState& start,
+                          const CapturePlannerOptions& options) {
+  CaptureSetup setup;
+  setup.deadline = Deadline(options.time_budget);
+  setup.model = &model;
+  setup.target = &target;
+  setup.options = &options;
+  if (start.u.size() != model.nv || start.q.size() != model.nq)
+    throw std::invalid_argument("planCapture: the start state does not fit the robot");
+  if (start.u.norm() > 1e-12)
+    throw std::invalid_argument("planCapture: the start state must be at rest (capture planning assumes zero momentum)");
+  if (!(options.margin >= 0.0) || !(options.resolution > 0.0) || !(options.time_budget > 0.0))
+    throw std::invalid_argument("planCapture: margin >= 0, resolution > 0 and a positive time budget are required");
+  if (!(options.torque_safety > 0.0 && options.torque_safety <= 1.0))
+    throw std::invalid_argument("planCapture: torque_safety must be in (0, 1]");
+  const int nj = model.nj;
+  setup.bounds.lower.resize(nj);
+  setup.bounds.upper.resize(nj);
+  setup.rate_limit.resize(nj);
+  setup.acceleration_limit.setConstant(nj, options.default_acceleration_limit);
+  setup.torque_limit.resize(nj);
+  for (int j = 0; j < nj; ++j) {
+    const JointLimits& limits = model.bodies[model.joint_body[j]].limits;
+    setup.bounds.lower[j] = limits.position_min.value_or(-options.default_position_limit);
+    setup.bounds.upper[j] = limits.position_max.value_or(options.default_position_limit);
+    setup.rate_limit[j] = limits.rate.value_or(options.default_rate_limit);
+    setup.torque_limit[j] = limits.torque.value_or(options.default_torque_limit);
+  }
+  setup.start_q = start.q;
+  normalizeConfiguration(model, setup.start_q);
+  setup.start_joints = setup.start_q.tail(nj);
+  for (int j = 0; j < nj; ++j)
+    if (setup.start_joints[j] < setup.bounds.lower[j] || setup.start_joints[j] > setup.bounds.upper[j])
+      throw std::invalid_argument("planCapture: start joint " + model.bodies[model.joint_body[j]].name +
+                                  " is outside the planning bounds");
+  BaseMotionData base(model);
+  setup.placement.R_IB = baseRotation(setup.start_q);
+  setup.placement.c_I = systemCenterOfMass(model, base, setup.start_q);
+
+  std::vector<WorldObject> world{targetWorldObject(target.geometry)};
+  auto full = std::make_unique<CollisionModel>(model, world);
+  std::vector<std::pair<std::string, std::string>> touching;
+  for (const Handle& h : target.handles)
+    touching.emplace_back(model.bodies[model.arms[h.arm].bodies.back()].name, target.geometry.name);
+  setup.grasp = std::make_unique<CollisionModel>(full->withAllowedPairs(touching));
+  setup.full = std::move(full);
+  setup.planning_margin = options.margin + options.resolution;
+
+  setup.grasp_goals.assign(model.arms.size(), std::nullopt);
+  for (const Handle& h : target.handles) {
+    setup.grasp_goals[h.arm] = target.graspPose(h);
+    ArmGoal goal;
+    goal.arm = h.arm;
+    goal.X_IG = target.graspPose(h);
+    goal.X_IPre = target.preGraspPose(h);
+    setup.goals.push_back(goal);
+  }
+  return setup;
+}
+
+StartCheck checkStart(const CaptureSetup& setup) {
+  StartCheck out;
+  out.planning_margin = setup.planning_margin;
+  const CollisionModel& full = *setup.full;
+  CollisionData cd(full);
+  const ClearanceResult r = clearance(full, cd, setup.start_q);
+  for (PairCategory c : {PairCategory::ArmWorld, PairCategory::BaseWorld}) {
+    const PairDistance& d = r.category(c);
+    if (d.pair >= 0 && d.distance < 0.0) {
+      out.status = PlanStatus::TargetOverlapsRobot;
+      out.message = "the target overlaps the robot in the start state: " + full.pairName(d.pair) + " " +
+                    std::to_string(-d.distance) + " m deep";
+      return out;
+    }
+  }
+  if (r.minimum.pair >= 0 && r.minimum.distance < 0.0) {
+    out.status = PlanStatus::StartInCollision;
+    out.message = "the start state is in collision: " + full.pairName(r.minimum.pair);
+    return out;
+  }
+  if (r.minimum.pair >= 0 && r.minimum.distance < setup.planning_margin) {
+    // A start closer than the margin (a stowed posture may be): the plan
+    // may not make it worse, and must get clear of it.
+    out.start_clearance = r.minimum.distance;
+    out.planning_margin = std::max(0.0, r.minimum.distance - setup.options->resolution);
+    out.message = "start clearance " + std::to_string(r.minimum.distance) + " m (" + full.pairName(r.minimum.pair) +
+                  ") is below the margin: margin lowered to " + std::to_string(out.planning_margin) + " m";
+  }
+  return out;
+}
+
+GoalSet findGoals(const CaptureSetup& setup) {
+  GoalSet out;
+  if (!handlesClear(setup, out)) return out;
+  const Model& model = *setup.model;
+  const CapturePlannerOptions& options = *setup.options;
+  const auto t0 = Clock::now();
+  // Every return below records the search's time and, past the deadline,
+  // says which step it ran out in.
+  auto finish = [&](PlanStatus status, std::string message) {
+    out.status = status;
+    out.message = std::move(message);
+    out.time = secondsSince(t0);
+    return std::move(out);
+  };
+  auto outOfTime = [&](const std::string& step) {
+    return finish(PlanStatus::TimeBudgetExceeded, setup.budgetMessage("the goal stage (" + step + ")"));
+  };
+  setup.progress("goal configurations (grasp sets)");
+  CollisionChecker grasp_checker(*setup.grasp, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
+                                 options.resolution);
+  CollisionChecker full_checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
+                                options.resolution);
+  const int arms = static_cast<int>(model.arms.size());
+  GraspProblem problem;
+  problem.model = &model;
+  problem.base = setup.placement;
+  problem.bounds = setup.bounds;
+  problem.start_joints = setup.start_joints;
+  problem.grasp = setup.grasp_goals;
+  problem.pregrasp.assign(arms, std::nullopt);
+  for (const ArmGoal& goal : setup.goals) problem.pregrasp[goal.arm] = goal.X_IPre;
+  problem.margin = setup.planning_margin;
+  problem.deadline = setup.deadline;
+
+  // One arm's set does not depend on another's: in parallel, each with its
+  // own checkers; the result is the same for any number of threads.
+  std::vector<ArmGraspSet> sets(arms);
+  std::vector<int> with_handle;
+  for (int a = 0; a < arms; ++a)
+    if (setup.grasp_goals[a]) with_handle.push_back(a);
+  parallelFor(static_cast<int>(with_handle.size()), threadCount(options.threads), [&](int k) {
+    const int a = with_handle[k];
+    auto grasp_copy = grasp_checker.clone();
+    auto full_copy = full_checker.clone();
+    sets[a] = enumerateGraspSet(problem, a, *grasp_copy, *full_copy, options.grasp_set);
+  });
+  for (int a = 0; a < arms; ++a) sets[a].arm = a;
+  out.grasp_sets = sets;
+  if (setup.deadline.expired()) return outOfTime("grasp sets");
+
+  for (int a : with_handle) {
+    const ArmGraspSet& set = sets[a];
+    if (set.reach == ReachKind::Reachable) continue;
+    out.unreachable_arm = a;
+    if (set.reach == ReachKind::PositionUnreachable) {
+      out.out_of_reach = set.position_distance;
+      return finish(PlanStatus::Unreachable, "the handle of " + model.arms[a].name + " is out of reach by " +
+                                                 std::to_string(set.position_distance) +
+                                                 " m: no posture brings the tool point to the handle's point");
+    }
+    out.out_of_reach_angle = set.angle_distance;
+    return finish(PlanStatus::Unreachable,
+                  "the handle of " + model.arms[a].name +
+                      " is out of reach in orientation: the tool point reaches the handle's point, but with it "
+                      "there the tool frame stays at least " +
+                      std::to_string(set.angle_distance * 180.0 / 3.14159265358979323846) + " deg from the grasp frame");
+  }
+  for (int a : with_handle) {
+    if (!sets[a].postures.empty()) continue;
+    out.unreachable_arm = a;
+    return finish(PlanStatus::GraspInCollision,
+                  "none of the " + std::to_string(sets[a].solutions) + " postures of " + model.arms[a].name +
+                      " at its handle is clear by the margin on its own (the closest: " + sets[a].rejection + ")");
+  }
+
+  const std::vector<GraspCombination> combinations =
+      bestCombinations(problem, sets, grasp_checker, full_checker, options.combinations);
+  if (setup.deadline.expired()) return outOfTime("combinations");
+  std::string last_problem;
+  if (combinations.empty()) {
+    GraspCombination best;
+    best.posture.assign(arms, 0);
+    last_problem = "no combination of the arms' postures is clear of each other at the grasp and the pre-grasp "
+                   "(the best-scored one: " +
+                   grasp_checker.closestPair(combinationJoints(problem, sets, best), -1) + ")";
+  }
+  Data data(model);
+  BaseMotionData base(model);
+  for (const GraspCombination& combination : combinations) {
+    if (setup.deadline.expired()) return outOfTime("approaches");
+    // The sets placed the base with the other arms at their start; every
+    // arm at once moves it by a few centimetres more.
+    const IkResult combined = solveRobotIk(model, data, base, setup.placement, setup.grasp_goals,
+                                           combinationJoints(problem, sets, combination), setup.bounds);
+    std::vector<VecX> approach;
+    if (!combined.converged) {
+      last_problem = "the combined inverse kinematics did not converge";
+    } else if (!grasp_checker.isValid(combined.joints)) {
+      last_problem = "the best combination, every arm at once, is closer than the margin: " +
+                     grasp_checker.closestPair(combined.joints, -1);
+    } else if (approachPath(setup, data, base, combined.joints, grasp_checker, full_checker, approach,
+                            last_problem)) {
+      out.grasp_joints = combined.joints;
+      out.pregrasp_joints = approach.front();
+      out.approach_path = approach;
+      out.combination = combination;
+      return finish(PlanStatus::Success, "");
+    }
+  }
+  return finish(PlanStatus::GraspInCollision, "no goal posture clear by the margin: " + last_problem);
+}
+
+SamplingResult sampleToPregrasp(const CaptureSetup& setup, const GoalSet& goals) {
+  SamplingResult out;
+  const CapturePlannerOptions& options = *setup.options;
+  setup.progress("sampling-based path to the pre-grasp (OMPL)");
+  CollisionChecker checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
+                           options.resolution);
+  if (setup.deadline.expired()) {
+    out.status = PlanStatus::TimeBudgetExceeded;
+    out.message = setup.budgetMessage("the sampling stage");
+    return out;
+  }
+  SamplingPlannerOptions sampling;
+  sampling.planner = options.planner;
+  sampling.seed = options.seed;
+  sampling.time_budget = 0.5 * setup.deadline.remaining();
+  out.time_budget = sampling.time_budget;
+  out.path = planJointPath(checker, setup.bounds, setup.start_joints, goals.pregrasp_joints, sampling);
+  if (!out.path.solved) {
+    out.status = PlanStatus::NoPathWithinBudget;
+    out.message = "no path to the pre-grasp within " + std::to_string(sampling.time_budget) + " s";
+  }
+  return out;
+}
+
+Verification checkPlannedClearance(const CaptureSetup& setup, const JointPath& trajectory, BaseMode mode,
+                                   double time_scale, double pregrasp_time) {
+  Verification out;
+  out.time_scale = time_scale;
+  out.pregrasp_time = pregrasp_time;
+  out.samples = sampleTrajectory(*setup.model, trajectory, mode, setup.placement.R_IB, setup.placement.c_I);
+  out.clearance = trajectoryClearanceFigures(*setup.full, *setup.grasp, out.samples, pregrasp_time,
+                                             setup.verificationMargin(), setup.options->resolution);
+  return out;
+}
+
+std::optional<ExecutedMotion> verifyExecution(const CaptureSetup& setup, const TrajectorySamples& samples,
+                                             double pregrasp_time) {
+  const Model& model = *setup.model;
+  const CapturePlannerOptions& options = *setup.options;
+  RobotState start;
+  start.q = setup.start_q;
+  start.u = VecX::Zero(model.nv);
+  ExecutedMotion out;
+  out.scenario = executionScenario(model, options.robot_file, start,
+                                   samplesTrajectory(model, samples, options.base_mode, setup.placement.R_IB),
+                                   setup.torque_limit, options.base_torque_limit, options.execution);
+  std::vector<GraspGoal> goals;
+  for (const ArmGoal& g : setup.goals) goals.push_back({g.arm, g.X_IG});
+  ExecutionOptions execution = options.execution;
+  execution.deadline = setup.deadline;
+  try {
+    out.check = checkExecution(model, out.scenario, *setup.full, *setup.grasp, pregrasp_time,
+                               setup.verificationMargin(), options.resolution, goals, execution);
+  } catch (const DeadlineExpired&) {
+    return std::nullopt;
+  }
+  return out;
+}
+
+OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet& goals,
+                                       const SamplingResult& sampling) {
+  OptimisedTrajectory out;
+  const Model& model = *setup.model;
+  const CapturePlannerOptions& options = *setup.options;
+  const auto t0 = Clock::now();
+  setup.progress("trajectory optimisation (Ipopt)");
+  const std::vector<VecX>& sampled_path = sampling.path.waypoints;
+  const int n = options.control_points;
+  const int intervals = n - 3;
+  double T_transfer = 0.0, T_approach = 0.0;
+  if (options.duration > 0.0) {
+    T_transfer = 0.75 * options.duration;
+    T_approach = 0.25 * options.duration;
+  } else {
+    // Peak rates of a minimum-jerk traversal are 15/8 of the mean; aim at
+    // 80 % of the rate limits.
+    T_transfer = std::max(3.0, 15.0 / 8.0 / 0.8 * maxJointTravel(setup, sampled_path));
+    double longest = 0.0;
+    for (const Handle& h : setup.target->handles) longest = std::max(longest, h.standoff);
+    T_approach = std::max({2.0, 15.0 / 8.0 * longest / options.approach_speed,
+                           15.0 / 8.0 / 0.8 * maxJointTravel(setup, goals.approach_path)});
+  }
+  const double h = (T_transfer + T_approach) / intervals;
+  const int approach_intervals = std::clamp(static_cast<int>(std::lround(T_approach / h)), 1, intervals - 2);
+  const double T = h * intervals;
+  const double t_pre = h * (intervals - approach_intervals);
+
+  TrajectoryProblemData data;
+  data.model = &model;
+  data.collision = setup.full.get();
+  data.grasp_collision = setup.grasp.get();
+  data.R_IB0 = setup.placement.R_IB;
+  data.c_I = setup.placement.c_I;
+  data.start_joints = setup.start_joints;
+  data.goals = setup.goals;
+  data.bounds = setup.bounds;
+  data.rate_limit = setup.rate_limit;
+  TrajectoryProblemSettings settings = options.weights;
+  settings.base_mode = options.base_mode;
+  settings.duration = T;
+  settings.control_points = n;
+  settings.approach_intervals = approach_intervals;
+  settings.subsamples = options.subsamples;
+  settings.threads = threadCount(options.threads);
+  // Grid points are ~T/N apart: a small allowance keeps the clearance at
+  // the margin between them too (the verification checks it continuously).
+  const double nlp_margin = setup.planning_margin + 0.005;
+
+  // Warm starts, in a fixed order, until one gives a verified plan: the
+  // sampled path; joint-space straight to the pre-grasp where that is clear
+  // (unless the sampled path is that already); a second sampled path
+  // (another seed, derived from this one).
+  // Each is solved once and, when its result is feasible but falls short of
+  // the margin in the continuous or executed check, once more from its
+  // result (twice at most) with clearance rows added at the instants where
+  // the checked motion came closest (between the grid points, where the NLP
+  // did not look); an executed motion that reached the grasp but came too
+  // close also raises the margin by how far (at most 3 cm).
+  //
+  // What one run hands to the next, all of it (the results so far are in
+  // `out`: the last run's optimiser result, the last executed trajectory).
+  struct RetryState {
+    std::vector<std::vector<VecX>> transfers;   // the warm starts' paths to the pre-grasp, in order
+    double margin = 0.0;                        // the current warm start's NLP margin
+    std::vector<double> extra_clearance_times;  // the current warm start's added clearance instants [s]
+    VecX last_x;                                // the last run's point: the next run starts there
+    // An executed motion that does not end at the grasp (or breaks a torque
+    // limit), or that is clear and still fails, is the executor's
+    // shortfall, not the path's: no other path or margin mends it. Only a
+    // motion that tracked the plan to the grasp but came too close is
+    // re-planned.
+    bool executor_falls_short = false;
+  } state;
+  state.transfers.push_back(sampled_path);
+  {
+    CollisionChecker checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
+                             options.resolution);
+    const bool sampled_is_straight = sampled_path.size() == 2;
+    if (!sampled_is_straight && checker.isMotionValid(setup.start_joints, goals.pregrasp_joints))
+      state.transfers.push_back({setup.start_joints, goals.pregrasp_joints});
+  }
+  for (std::size_t start_index = 0; !out.verified && !state.executor_falls_short && setup.deadline.remaining() > 0.0;
+       ++start_index) {
+    if (start_index == state.transfers.size()) {
+      if (state.transfers.size() >= 3) break;
+      std::optional<std::vector<VecX>> other = resample(setup, goals, out.resampling_time);
+      if (!other) break;
+      state.transfers.push_back(std::move(*other));
+    }
+    const PhasedPolyline reference(state.transfers[start_index], goals.approach_path, t_pre, T);
+    state.margin = nlp_margin;
+    state.extra_clearance_times.clear();
+    for (int run = 0; run < 3 && setup.deadline.remaining() > 0.0; ++run) {
+      TrajectoryProblemSettings run_settings = settings;
+      run_settings.margin = state.margin;
+      run_settings.extra_clearance_times = state.extra_clearance_times;
+      TrajectoryProblem problem(data, run_settings);
+      const VecX x0 = run == 0 ? problem.initialGuess(reference) : state.last_x;
+      problem.normaliseCosts(x0);
+      // Half the resolution above what the verification needs: a posture
+      // at the relaxed bound keeps some room for the motion between samples.
+      problem.relaxClearanceBounds(x0, setup.verificationMargin() + 0.5 * options.resolution);
+      OptimizerOptions optimizer = options.optimizer;
+      optimizer.deadline = setup.deadline;
+      out.optimizer = optimize(problem, problem.variableLower(), problem.variableUpper(), problem.constraintLower(),
+                               problem.constraintUpper(), x0, optimizer);
+      ++out.runs;
+      out.warm_start = static_cast<int>(start_index);
+      state.last_x = out.optimizer.x;
+      // A feasible last iterate is a valid trajectory even when Ipopt
+      // stopped at its limits before certifying optimality (reported).
+      if (!out.optimizer.feasible) {
+        out.message = "warm start " + std::to_string(start_index) + ": Ipopt " + out.optimizer.status +
+                      " without a feasible point";
+        break;
+      }
+      const CubicBSplinePath spline = problem.path(out.optimizer.x);
+      double factor = 1.0;
+      std::unique_ptr<JointPath> scaled = withinLimits(setup, spline, options.base_mode, factor);
+      setup.progress("verification (continuous clearance check)");
+      const auto t_verify = Clock::now();
+      Verification candidate = checkPlannedClearance(setup, *scaled, options.base_mode, factor, t_pre * factor);
+      out.verification_time += secondsSince(t_verify);
+      if (candidate.clearance.clear) {
+        setup.progress("verification (the executed motion, full plant)");
+        const auto t_execute = Clock::now();
+        std::optional<ExecutedMotion> executed = verifyExecution(setup, candidate.samples, candidate.pregrasp_time);
+        out.verification_time += secondsSince(t_execute);
+        if (!executed) {  // the deadline passed inside the check
+          out.message = "the execution check was cut short";
+          break;
+        }
+        candidate.scenario = std::move(executed->scenario);
+        candidate.execution = std::move(executed->check);
+        out.trajectory = std::move(scaled);
+        out.verification = std::move(candidate);
+        const ExecutionCheck& execution = out.verification.execution;
+        if (execution.verified) {
+          out.verified = true;
+          break;
+        }
+        const bool tracked = execution.final_position_error <= options.execution.position_tolerance &&
+                             execution.final_angle_error <= options.execution.angle_tolerance &&
+                             execution.limits_respected;
+        if (execution.clearance.clear || !tracked) {
+          state.executor_falls_short = true;
+          break;
+        }
+        const double shortfall = setup.verificationMargin() - execution.clearance.overall_minimum;
+        if (shortfall > 0.0) state.margin += std::min(shortfall, 0.03) + 0.002;
+        addClosestInstants(setup, execution.executed.time, execution.clearance.per_sample, factor, T,
+                           state.extra_clearance_times);
+        out.message = "execution check failed (" + execution.problem + ")";
+      } else {
+        addClosestInstants(setup, candidate.samples.time, candidate.clearance.per_sample, factor, T,
+                           state.extra_clearance_times);
+        out.message = "clearance re-check failed (" + candidate.clearance.violation + ")";
+      }
+      out.message += "; optimised again with margin " + std::to_string(state.margin) + " m and clearance rows at " +
+                     std::to_string(state.extra_clearance_times.size()) + " more instants";
+    }
+  }
+  out.optimisation_time = secondsSince(t0) - out.verification_time;
+  return out;
+}
+
+FallbackTrajectory fallbackTrajectory(const CaptureSetup& setup, const GoalSet& goals,
+                                      const SamplingResult& sampling) {
+  FallbackTrajectory out;
+  const Model& model = *setup.model;
+  const CapturePlannerOptions& options = *setup.options;
+  const WaypointPath waypoints =
+      WaypointPath::withLimits(fallbackWaypoints(goals, sampling), 0.8 * setup.rate_limit, setup.acceleration_limit);
+  double factor = 1.0;
+  out.trajectory = withinLimits(setup, waypoints, BaseMode::Held, factor);
+  const double pregrasp_time = factor * waypoints.knotTimes()[sampling.path.waypoints.size() - 1];
+  const auto t_verify = Clock::now();
+  out.verification = checkPlannedClearance(setup, *out.trajectory, BaseMode::Held, factor, pregrasp_time);
+  out.verification_time = secondsSince(t_verify);
+  RobotState start;
+  start.q = setup.start_q;
+  start.u = VecX::Zero(model.nv);
+  out.verification.scenario =
+      executionScenario(model, options.robot_file, start,
+                        samplesTrajectory(model, out.verification.samples, BaseMode::Held, setup.placement.R_IB),
+                        setup.torque_limit, options.base_torque_limit, options.execution);
+  return out;
+}
+
+PlanFigures planFigures(const CaptureSetup& setup, const GoalSet& goals, const SamplingResult& sampling,
+                        const TrajectorySamples& samples, double duration, double pregrasp_time, BaseMode mode) {
+  PlanFigures out;
+  const Model& model = *setup.model;
+  const Mat3& R_IB = setup.placement.R_IB;
+  const Vec3& c_I = setup.placement.c_I;
+  out.plan = trajectoryFigures(model, samples, mode);
+  const WaypointPath sampled =
+      WaypointPath::withLimits(fallbackWaypoints(goals, sampling), 0.8 * setup.rate_limit, setup.acceleration_limit);
+  out.sampled = trajectoryFigures(model, sampleTrajectory(model, sampled, mode, R_IB, c_I), mode);
+  const VecX end = samples.joints.back();
+  const WaypointPath straight({setup.start_joints, end}, {duration});
+  const TrajectorySamples straight_samples = sampleTrajectory(model, straight, mode, R_IB, c_I);
+  out.straight = trajectoryFigures(model, straight_samples, mode);
+  out.straight_clearance = trajectoryClearanceFigures(*setup.full, *setup.grasp, straight_samples, pregrasp_time,
+                                                      setup.verificationMargin(),
+                                                      setup.options->resolution);
+  // Predicted tool errors at the end, at the base pose the motion produces.
+  Data data(model);
+  const VecX& q_end = samples.configuration.back();
+  for (const ArmGoal& goal : setup.goals) {
+    const Vec6 e = toolPoseError(model, data, goal.arm, goal.X_IG, q_end);
+    out.final_tool_position_error = std::max(out.final_tool_position_error, e.head<3>().norm());
+    out.final_tool_angle_error = std::max(out.final_tool_angle_error, e.tail<3>().norm());
+  }
+  return out;
+}
+
+JointTrajectory samplesTrajectory(const Model& model, const TrajectorySamples& s, BaseMode mode, const Mat3& R_IB0) {
+  if (s.time.empty()) throw std::invalid_argument("planTrajectory: the plan has no trajectory");
+  const int n = static_cast<int>(s.time.size());
+  JointTrajectory trajectory;
+  trajectory.names = controlCoordinateNames(model);
+  trajectory.time = s.time;
+  const int coordinates = 3 + model.nj;
+  trajectory.position.resize(n, coordinates);
+  trajectory.rate.resize(n, coordinates);
+  trajectory.acceleration.resize(n, coordinates);
+  const Vec3 rpy0 = rollPitchYawFromRotation(R_IB0);
+  for (int k = 0; k < n; ++k) {
+    if (mode == BaseMode::Free) {
+      const Vec3 rpy = rollPitchYawFromRotation(s.R_IB_free[k]);
+      trajectory.position.row(k).head<3>() = rpy.transpose();
+      trajectory.rate.row(k).head<3>() = (angleRatesFromAngularVelocity(rpy) * s.w_IB_B_free[k]).transpose();
+    } else {
+      trajectory.position.row(k).head<3>() = rpy0.transpose();
+      trajectory.rate.row(k).head<3>().setZero();
+    }
+    trajectory.position.row(k).tail(model.nj) = s.joints[k].transpose();
+    trajectory.rate.row(k).tail(model.nj) = s.joint_rates[k].transpose();
+    trajectory.acceleration.row(k).tail(model.nj) = s.joint_accelerations[k].transpose();
+  }
+  // Attitude accelerations by central differences of the attitude rates
+  // (zero at the ends, where the motion is at rest).
+  for (int k = 0; k < n; ++k) {
+    if (mode == BaseMode::Held || k == 0 || k == n - 1) {
+      trajectory.acceleration.row(k).head<3>().setZero();
+      continue;
+    }
+    trajectory.acceleration.row(k).head<3>() =
+        (trajectory.rate.row(k + 1).head<3>() - trajectory.rate.row(k - 1).head<3>()) / (s.time[k + 1] - s.time[k - 1]);
+  }
+  return trajectory;
+}
+
+}  // namespace srw
