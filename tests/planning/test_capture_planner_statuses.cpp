@@ -321,6 +321,10 @@ TEST(CapturePlannerStatuses, StartBeyondTheElbowFoldFromEveryGraspIsNoPathWithin
   EXPECT_FALSE(plan.trajectory);
   EXPECT_TRUE(plan.sampled_path.empty());
   EXPECT_FALSE(plan.sampling.solved);
+  // OMPL's own word for it: RRTConnect's closest approach ("Approximate
+  // solution"), or "Timeout" from a planner without one; never exact.
+  EXPECT_TRUE(plan.sampling.status == "Approximate solution" || plan.sampling.status == "Timeout")
+      << plan.sampling.status;
   EXPECT_NE(plan.message.find("no path"), std::string::npos) << plan.message;
   // The goal stage ran to the end: a pre-grasp was found, on the other side
   // of the band from the start (which is what makes the path impossible),
@@ -341,6 +345,7 @@ TEST(CapturePlannerStatuses, StartBeyondTheElbowFoldFromEveryGraspIsNoPathWithin
   const CapturePlan reachable = planCapture(model, referenceTarget(), stowed(), control);
   EXPECT_NE(reachable.status, PlanStatus::NoPathWithinBudget) << reachable.message;
   EXPECT_TRUE(reachable.sampling.solved) << planStatusName(reachable.status) << ": " << reachable.message;
+  EXPECT_EQ(reachable.sampling.status, "Exact solution");
 }
 
 }  // namespace
