@@ -37,13 +37,12 @@ void takeVerification(CapturePlan& plan, Verification verification) {
   plan.execution = std::move(verification.execution);
 }
 
-// Ends the plan with a stage's failure.
-CapturePlan& failed(CapturePlan& plan, PlanStatus status, std::string message) {
+// Ends the plan with a stage's failure (no trajectory goes out).
+void failed(CapturePlan& plan, PlanStatus status, std::string message) {
   plan.status = status;
   plan.message = std::move(message);
   plan.trajectory.reset();
   plan.fallback = false;
-  return plan;
 }
 
 // The stages in turn, each from the set-up and the earlier results; the

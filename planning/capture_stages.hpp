@@ -34,7 +34,7 @@ struct CaptureSetup {
   const CaptureTarget* target = nullptr;
   const CapturePlannerOptions* options = nullptr;
   /// The whole call's, started when the set-up is made: every stage polls it.
-  Deadline deadline{0.0};
+  Deadline deadline;
   JointBounds bounds;
   VecX rate_limit, acceleration_limit, torque_limit;  ///< per joint [rad/s], [rad/s^2], [N m]
   VecX start_q;       ///< the start configuration (quaternion normalised), size nq

@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "core/base_motion.hpp"
 #include "core/dynamics.hpp"
 #include "core/free_floating.hpp"
 #include "core/integrators.hpp"
@@ -106,6 +107,26 @@ void ToolJacobian(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(toolJacobian(f.model, data, 0).data());
 }
 
+// One arm's tool pose and Jacobian with the base placed by the centre of
+// mass (the grasp-set search's inner loop), the other arms' moment fixed.
+void ArmToolWithRecoil(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const VecX joints = f.q.tail(f.model.nj);
+  const Arm& arm = f.model.arms[0];
+  const VecX arm_joints = joints.segment(arm.first_joint, static_cast<Eigen::Index>(arm.bodies.size()));
+  const Vec3 S_rest = firstMomentWithoutArm(f.model, 0, joints);
+  const Mat3 R_IB = baseRotation(f.q);
+  const Vec3 c_I(0.1, -0.2, 0.3);
+  ArmChainKinematics chain;
+  Eigen::Isometry3d X_IT;
+  Matrix6X J_IT;
+  for (auto _ : state) {
+    armToolWithRecoil(f.model, 0, R_IB, c_I, S_rest, arm_joints, chain, X_IT, J_IT);
+    benchmark::DoNotOptimize(J_IT.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 // One classical RK4 step of the free-floating system, h = 1 ms (four
 // forward dynamics, configuration rates, the quaternion projection). The
 // state is reset every iteration so every step does the same work.
@@ -163,6 +184,7 @@ BENCHMARK(srw::FactorAndSolveMassMatrix)->Name("Core/FactorAndSolveMassMatrix")-
 BENCHMARK(srw::KineticEnergy)->Name("Core/KineticEnergy")->Unit(benchmark::kMicrosecond);
 BENCHMARK(srw::MomentumOfTheRobot)->Name("Core/Momentum")->Unit(benchmark::kMicrosecond);
 BENCHMARK(srw::ToolJacobian)->Name("Core/ToolJacobian")->Unit(benchmark::kMicrosecond);
+BENCHMARK(srw::ArmToolWithRecoil)->Name("Core/ArmToolWithRecoil")->Unit(benchmark::kMicrosecond);
 BENCHMARK(srw::RungeKutta4Step)->Name("Core/RungeKutta4Step_1ms")->Unit(benchmark::kMicrosecond);
 BENCHMARK(srw::DormandPrinceStep)->Name("Core/DormandPrinceStep_1ms")->Unit(benchmark::kMicrosecond);
 
