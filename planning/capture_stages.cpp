@@ -132,7 +132,8 @@ std::optional<std::vector<VecX>> resample(const CaptureSetup& setup, const GoalS
   sampling.planner = options.planner;
   sampling.seed = options.seed * 2654435761u + 1u;
   sampling.time_budget = 0.25 * setup.deadline.remaining();
-  const SamplingPlanResult other = planJointPath(checker, setup.bounds, setup.start_joints, goals.pregrasp_joints, sampling);
+  const SamplingPlanResult other =
+      planJointPath(checker, setup.bounds, setup.start_joints, goals.pregrasp_joints, sampling);
   time += other.planning_time + other.simplification_time;
   if (!other.solved) return std::nullopt;
   return other.waypoints;
@@ -387,7 +388,8 @@ GoalSet findGoals(const CaptureSetup& setup) {
                   "the handle of " + model.arms[a].name +
                       " is out of reach in orientation: the tool point reaches the handle's point, but with it "
                       "there the tool frame stays at least " +
-                      std::to_string(set.angle_distance * 180.0 / 3.14159265358979323846) + " deg from the grasp frame");
+                      std::to_string(set.angle_distance * 180.0 / 3.14159265358979323846) +
+                      " deg from the grasp frame");
   }
   for (int a : with_handle) {
     if (!sets[a].postures.empty()) continue;
