@@ -75,6 +75,7 @@ json planReportJson(const Model& model, const CapturePlan& plan, const PlanRepor
   }
   report["grasp_sets"] = {{"free_joint_step_rad", options.grasp_set.free_joint_step}, {"arms", sets}};
   report["sampling"] = {{"solved", plan.sampling.solved},
+                        {"ompl_status", plan.sampling.status},
                         {"tree_states", plan.sampling.tree_states},
                         {"raw_waypoints", plan.sampling.raw_waypoints},
                         {"waypoints", plan.sampling.waypoints.size()},

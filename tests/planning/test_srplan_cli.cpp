@@ -93,6 +93,8 @@ TEST(Srplan, WritesTrajectoryReportAndPlots) {
     EXPECT_GE(report["times_s"][stage].get<double>(), 0.0) << stage;
   EXPECT_GT(report["optimizer"]["iterations"].get<int>(), 0);
   EXPECT_GT(report["sampling"]["tree_states"].get<int>(), 0);
+  // OMPL's own status word for the sampling stage, as its PlannerStatus says it.
+  EXPECT_EQ(report["sampling"]["ompl_status"], "Exact solution");
   EXPECT_TRUE(report["clearance"]["clear"].get<bool>());
   for (const char* c : {"arm-arm", "arm-self", "arm-base", "arm-world"})
     EXPECT_GE(report["clearance"]["by_category"][c]["distance_m"].get<double>(), 0.02) << c;
