@@ -16,6 +16,7 @@ add_library(srw_planning
   grasp_set.cpp
   sampling_planner.cpp
   trajectory_problem.cpp
+  trajectory_terms.cpp
   trajectory_optimizer.cpp
   trajectory_figures.cpp
   execution_check.cpp

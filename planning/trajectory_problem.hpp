@@ -159,19 +159,196 @@ struct DerivativeCheck {
 };
 DerivativeCheck checkDerivatives(DifferentiableProblem& problem, const VecX& x, double step = 1e-6);
 
+/// Everything fixed about the transcription that the terms read: the data
+/// and settings, the sizes, the spline's sample weights and the variable
+/// layout. Built once by the problem; `TrajectoryProblem::transcription()`.
+struct TrajectoryTranscription {
+  TrajectoryTranscription(TrajectoryProblemData data, TrajectoryProblemSettings settings);
+
+  TrajectoryProblemData data;
+  TrajectoryProblemSettings settings;
+  int n = 0;          ///< control points
+  int nj = 0;         ///< joints
+  int grid = 0;       ///< N: grid points s_0..s_N
+  int pre_index = 0;  ///< the pre-grasp's grid point
+  int first_drift = 0;  ///< first drift variable (free base); also the count of control variables
+  int nx = 0;         ///< variables
+  double dt = 0.0;    ///< T / N [s]
+  std::vector<BSplineWeights> grid_weights;   ///< at s_j, j = 0..N
+  std::vector<BSplineWeights> mid_weights;    ///< at (s_j + s_{j+1}) / 2, j = 0..N-1
+  std::vector<BSplineWeights> extra_weights;  ///< at settings.extra_clearance_times
+  /// Clearance categories with pairs in the full model (base-world left to
+  /// the verification: see the constructor).
+  std::vector<PairCategory> categories;
+
+  bool freeBase() const { return settings.base_mode == BaseMode::Free; }
+  double preGraspTime() const { return settings.duration * pre_index / grid; }
+  /// Variable block of control point i (columns block * nj ...), -1 for the
+  /// fixed start points: interior points 3..n-4 are blocks 0..n-7, the goal
+  /// (points n-3..n-1) block n-6.
+  int block(int i) const;
+  /// First column of the drift phi_j (j = 1..N; phi_0 = 0 is no variable).
+  int driftColumn(int j) const { return first_drift + 3 * (j - 1); }
+  /// The grid interval [j, j + 1] holding extra instant e.
+  int extraInterval(int e) const;
+  MatX controlPoints(const VecX& x) const;
+  /// q, q_dot (and q_ddot) of the spline with control points P at a sample.
+  void sample(const BSplineWeights& w, const MatX& P, VecX& q, VecX& qd, VecX* qdd) const;
+  /// Columns a row of one sample depends on: its four control points'
+  /// blocks and the drift at the listed grid points (those >= 1), sorted.
+  std::vector<int> sampleColumns(const BSplineWeights& w, const std::vector<int>& drift_points) const;
+  /// Adds a sample's sensitivity (rows x nj, w.r.t. its q, q_dot, q_ddot;
+  /// any may be null) to the control-point columns of `target` (rows x nx).
+  template <typename Target>
+  void scatter(const BSplineWeights& w, const MatX* dq, const MatX* dqd, const MatX* dqdd, Target&& target) const {
+    for (int k = 0; k < 4; ++k) {
+      const int b = block(w.first + k);
+      if (b < 0) continue;
+      auto columns = target.middleCols(b * nj, nj);
+      if (dq) columns += w.value[k] * *dq;
+      if (dqd) columns += w.rate[k] * *dqd;
+      if (dqdd) columns += w.acceleration[k] * *dqdd;
+    }
+  }
+};
+
+/// What one evaluation computes once, before any term reads it (filled by
+/// TrajectoryProblem::evaluate in this order): the control points, the
+/// spline at the grid points, the drift there, and for a free base the
+/// spline and the base's angular velocity at the midpoints (with its
+/// derivatives, shared by the drift defects and the base-rate cost); plus
+/// one kinematics / collision / base-motion workspace per thread.
+struct TrajectoryCache {
+  struct Worker {
+    Worker(const Model& model, const CollisionModel& cm) : kinematics(model), collision(cm), base(model) {}
+    Data kinematics;
+    CollisionData collision;
+    BaseMotionData base;
+  };
+  TrajectoryCache(const Model& model, const CollisionModel& cm, int threads);
+
+  bool derivatives = false;  ///< this evaluation computes derivatives
+  MatX P;                    ///< control points (n x nj)
+  std::vector<VecX> q, qd, qdd;  ///< at the grid points
+  std::vector<Vec3> phi;         ///< drift at the grid points (phi_0 = 0; held: all 0)
+  std::vector<VecX> qm, qdm;     ///< at the midpoints (free base)
+  std::vector<Vec3> w;           ///< w_j = -G(q) q_dot at the midpoints (free base)
+  std::vector<MatX> dw_dq, dw_dqd;  ///< its derivatives (free base, with derivatives)
+  /// The scratch space of thread t (parallelFor's worker index): mutable
+  /// through a const cache, as the samples are not.
+  Worker& worker(int t) const { return *workers_[t]; }
+  int threads() const { return static_cast<int>(workers_.size()); }
+
+ private:
+  std::vector<std::unique_ptr<Worker>> workers_;
+};
+
+/// A cost term: its value at the cache (unweighted; the problem applies
+/// weight() and the normalisation) and its gradient df/dx. Crocoddyl's
+/// CostModelAbstract, summed by the problem as its CostModelSum does.
+class CostTerm {
+ public:
+  explicit CostTerm(std::string name) : name_(std::move(name)) {}
+  virtual ~CostTerm() = default;
+  const std::string& name() const { return name_; }
+  virtual double weight() const { return 1.0; }
+  /// Scaled by normaliseCosts to 1 at the initial guess (the final drift is
+  /// not: its drift_scale makes it absolute).
+  virtual bool normalised() const { return true; }
+  /// The value; with `gradient` (size nx, zero on entry) also df/dx there.
+  virtual double value(const TrajectoryCache& cache, Eigen::RowVectorXd* gradient) const = 0;
+
+ private:
+  std::string name_;
+};
+
+/// A constraint term's rows of one evaluation, numbered from 0: its
+/// segment of g and (with derivatives) its rows of the Jacobian. Terms
+/// evaluated on several threads write disjoint rows.
+class ConstraintRows {
+ public:
+  ConstraintRows(ProblemEvaluation& out, int first, int rows) : out_(&out), first_(first), rows_(rows) {}
+  Eigen::VectorBlock<VecX> g() const { return out_->g.segment(first_, rows_); }
+  Eigen::Block<MatX> jacobian() const { return out_->jacobian.middleRows(first_, rows_); }
+
+ private:
+  ProblemEvaluation* out_;
+  int first_, rows_;
+};
+
+/// A constraint term: a block of rows with their bounds and structure, and
+/// their values and Jacobian from the cache. Crocoddyl's
+/// ConstraintModelAbstract, stacked by the problem as its
+/// ConstraintModelManager does. A term evaluates in evaluate() (once, on
+/// the caller's thread; it may run its own parallel loop over the cache's
+/// workers) and/or in evaluateAt() (per grid point j = 1..N, called for
+/// every point from the problem's one parallel loop over the grid, with
+/// that thread's workspace).
+class ConstraintTerm {
+ public:
+  explicit ConstraintTerm(std::string name) : name_(std::move(name)) {}
+  virtual ~ConstraintTerm() = default;
+  const std::string& name() const { return name_; }
+  virtual int rows() const = 0;  ///< fixed once constructed
+  /// Bounds of the rows (both zero on entry: an equality unless set).
+  virtual void bounds(Eigen::Ref<VecX> lower, Eigen::Ref<VecX> upper) const {
+    (void)lower;
+    (void)upper;
+  }
+  /// Columns that may be non-zero in each row (rows() entries).
+  virtual std::vector<std::vector<int>> rowColumns() const = 0;
+  virtual void evaluate(const TrajectoryCache& cache, const ConstraintRows& out) const {
+    (void)cache;
+    (void)out;
+  }
+  /// Whether evaluateAt has work (the grid loop skips terms without).
+  virtual bool pointwise() const { return false; }
+  virtual void evaluateAt(int j, TrajectoryCache::Worker& worker, const TrajectoryCache& cache,
+                          const ConstraintRows& out) const {
+    (void)j;
+    (void)worker;
+    (void)cache;
+    (void)out;
+  }
+
+ private:
+  std::string name_;
+};
+
+/// The problem as a sum of term objects over one cache.
+///
+/// Adding a term (say a moving target's): one class deriving from CostTerm
+/// or ConstraintTerm, constructed from the transcription (for the sizes,
+/// the sample weights and the variable columns), and one line registering
+/// it, in the constructor's list for a built-in term (the row layout, the
+/// bounds, the structure and terms() follow from the list) or
+/// `problem.addCost(...)` / `problem.addConstraint(...)` from outside; the
+/// generic derivative check then covers it like every other term. What
+/// several terms need from one evaluation belongs in TrajectoryCache.
 class TrajectoryProblem : public DifferentiableProblem {
  public:
   TrajectoryProblem(TrajectoryProblemData data, TrajectoryProblemSettings settings);
   ~TrajectoryProblem() override;
 
-  int variableCount() const override { return nx_; }
+  int variableCount() const override { return t_.nx; }
   /// The leading variables: the control points (the rest, free base, are
   /// the drift at the grid points).
-  int controlVariableCount() const { return first_phi_; }
+  int controlVariableCount() const { return t_.first_drift; }
   int constraintCount() const override { return ng_; }
   const std::vector<Term>& terms() const override { return terms_; }
   void evaluate(const VecX& x, ProblemEvaluation& out, bool derivatives) override;
   const std::vector<std::vector<int>>& rowColumns() const override { return row_columns_; }
+
+  /// Registers a term after those there are (a constraint's rows after the
+  /// existing rows) and lays the problem out again: the constraint bounds
+  /// and the cost normalisation start afresh, so register terms before
+  /// normaliseCosts and relaxClearanceBounds.
+  void addCost(std::unique_ptr<CostTerm> term);
+  void addConstraint(std::unique_ptr<ConstraintTerm> term);
+  /// The registered terms, in the order of terms() (costs, then constraints).
+  const std::vector<std::unique_ptr<CostTerm>>& costTerms() const { return costs_; }
+  const std::vector<std::unique_ptr<ConstraintTerm>>& constraintTerms() const { return constraints_; }
+  const TrajectoryTranscription& transcription() const { return t_; }
 
   const VecX& variableLower() const { return x_lower_; }
   const VecX& variableUpper() const { return x_upper_; }
@@ -193,12 +370,12 @@ class TrajectoryProblem : public DifferentiableProblem {
   /// margin (they are there because an earlier solution came too close).
   void relaxClearanceBounds(const VecX& x, double floor);
 
-  MatX controlPoints(const VecX& x) const;
+  MatX controlPoints(const VecX& x) const { return t_.controlPoints(x); }
   CubicBSplinePath path(const VecX& x) const;
-  double preGraspTime() const;
-  double duration() const { return settings_.duration; }
-  const TrajectoryProblemSettings& settings() const { return settings_; }
-  const TrajectoryProblemData& data() const { return data_; }
+  double preGraspTime() const { return t_.preGraspTime(); }
+  double duration() const { return t_.settings.duration; }
+  const TrajectoryProblemSettings& settings() const { return t_.settings; }
+  const TrajectoryProblemData& data() const { return t_.data; }
 
   /// Base attitude (R_IB) at the grid points for x (free: integrated drift;
   /// held: R_0), and the grid times.
@@ -206,27 +383,22 @@ class TrajectoryProblem : public DifferentiableProblem {
   std::vector<double> gridTimes() const;
 
  private:
-  struct Workspace;
-  void buildStructure();
-  double rateCoefficient(int i) const;
-  int extraInterval(int e) const;  ///< the grid interval [j, j + 1] holding extra instant e
-  double termWeight(const std::string& name) const;
+  void layOut();
+  void fillCache(const VecX& x, bool derivatives);
 
-  TrajectoryProblemData data_;
-  TrajectoryProblemSettings settings_;
-  int n_ = 0, nj_ = 0, nx_ = 0, ng_ = 0, grid_ = 0, pre_index_ = 0;
+  TrajectoryTranscription t_;
+  std::unique_ptr<TrajectoryCache> cache_;
+  std::vector<std::unique_ptr<CostTerm>> costs_;
+  std::vector<std::unique_ptr<ConstraintTerm>> constraints_;
+  std::vector<int> first_row_;  ///< per constraint term
+  std::vector<const ConstraintTerm*> pointwise_;  ///< the terms with work per grid point
+  const ConstraintTerm* grid_clearance_ = nullptr;  ///< the rows relaxClearanceBounds relaxes
+  int ng_ = 0;
   std::vector<Term> terms_;
   std::vector<std::vector<int>> row_columns_;
   VecX x_lower_, x_upper_, g_lower_, g_upper_;
-  MatX smoothness_;  ///< n x n: integral of B_a'' B_b''
-  std::vector<PairCategory> categories_;  ///< checked categories (with pairs)
   VecX cost_scale_;
-  std::unique_ptr<Workspace> work_;
-  // Row layout.
-  int rows_drift_ = 0, rows_clearance_ = 0, rows_grasp_ = 0, rows_pre_ = 0, rows_approach_ = 0, rows_rate_ = 0;
-  int first_drift_ = 0, first_clearance_ = 0, first_grasp_ = 0, first_pre_ = 0, first_approach_ = 0, first_rate_ = 0;
-  int rows_extra_ = 0, first_extra_ = 0;  ///< clearance rows at the extra instants
-  int first_phi_ = 0;  ///< first drift variable (free base)
+  std::vector<Eigen::RowVectorXd> cost_gradients_;  ///< per cost term, reused across evaluations
 };
 
 }  // namespace srw

@@ -1,8 +1,10 @@
 // The optimisation problem's derivatives: one generic central-difference
 // check (checkDerivatives) over every cost and constraint term, in both base
 // modes, at a perturbed point (not the optimum), including the structure the
-// Jacobian declares. The same check must catch a wrong derivative: a wrapper
-// that corrupts one term is flagged.
+// Jacobian declares; the terms it checks are the problem's registered term
+// objects, all of them. The same check must catch a wrong derivative: a
+// wrapper that corrupts one term is flagged. A term registered from outside
+// (a toy cost and constraint) joins the sum, the layout and the check.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -79,20 +81,147 @@ TEST_P(Derivatives, EveryTermMatchesCentralDifferences) {
   TrajectoryProblem problem(f.data(), settings);
   const VecX x = perturbedPoint(problem, f.model, 3);
   const DerivativeCheck check = checkDerivatives(problem, x, 1e-6);
-  std::vector<std::string> expected = {"smoothness", "clearance", "clearance_refined", "grasp",
-                                       "pregrasp",   "approach",  "rate_limits"};
-  if (GetParam() == BaseMode::Free) {
-    expected.insert(expected.end(), {"final_drift", "base_rate", "drift_defects"});
-  } else {
-    expected.push_back("base_torque");
+  // The terms checked are the registered term objects, in their order: a
+  // term cannot be added without the check covering it.
+  std::vector<std::string> registered;
+  for (const auto& term : problem.costTerms()) registered.push_back(term->name());
+  for (const auto& term : problem.constraintTerms()) registered.push_back(term->name());
+  std::vector<std::string> listed, checked;
+  for (const auto& term : problem.terms()) listed.push_back(term.name);
+  for (const auto& term : check.terms) checked.push_back(term.name);
+  EXPECT_EQ(listed, registered);
+  EXPECT_EQ(checked, registered);
+  // And the built-in ones are these (costs first, then the constraint rows in order).
+  const std::vector<std::string> expected =
+      GetParam() == BaseMode::Free
+          ? std::vector<std::string>{"smoothness", "final_drift", "base_rate", "drift_defects", "clearance", "grasp",
+                                     "pregrasp", "approach", "rate_limits", "clearance_refined"}
+          : std::vector<std::string>{"smoothness", "base_torque", "clearance", "grasp", "pregrasp", "approach",
+                                     "rate_limits", "clearance_refined"};
+  EXPECT_EQ(registered, expected);
+  for (const auto& term : check.terms) {
+    EXPECT_GT(term.scale, 0.0) << term.name << " has no sensitivity at all: the check would prove nothing";
+    EXPECT_LT(term.max_abs_error, 1e-6 * std::max(1.0, term.scale))
+        << term.name << " row " << term.row << " col " << term.column;
+    EXPECT_FALSE(term.outside_structure) << term.name;
   }
-  for (const std::string& name : expected) {
-    const auto it = std::find_if(check.terms.begin(), check.terms.end(), [&](const auto& t) { return t.name == name; });
-    ASSERT_NE(it, check.terms.end()) << name;
-    EXPECT_GT(it->scale, 0.0) << name << " has no sensitivity at all: the check would prove nothing";
-    EXPECT_LT(it->max_abs_error, 1e-6 * std::max(1.0, it->scale)) << name << " row " << it->row << " col " << it->column;
-    EXPECT_FALSE(it->outside_structure) << name;
+}
+
+// A term registered from outside: a quadratic cost on one control point,
+// w |P_i - r|^2 (gradient 2 w (P_i - r) in that point's columns), and a
+// linear constraint on two (P_{i+1} - P_i within +-1 rad).
+class ToyCost : public CostTerm {
+ public:
+  ToyCost(const TrajectoryTranscription& t, int point, VecX reference)
+      : CostTerm("toy_cost"), t_(t), point_(point), reference_(std::move(reference)) {}
+  double weight() const override { return 2.0; }
+  bool normalised() const override { return false; }
+  double value(const TrajectoryCache& cache, Eigen::RowVectorXd* gradient) const override {
+    const VecX e = cache.P.row(point_).transpose() - reference_;
+    if (gradient) gradient->segment(t_.block(point_) * t_.nj, t_.nj) = 2.0 * e.transpose();
+    return e.squaredNorm();
   }
+
+ private:
+  const TrajectoryTranscription& t_;
+  int point_;
+  VecX reference_;
+};
+
+class ToyConstraint : public ConstraintTerm {
+ public:
+  ToyConstraint(const TrajectoryTranscription& t, int point) : ConstraintTerm("toy_rows"), t_(t), point_(point) {}
+  int rows() const override { return t_.nj; }
+  void bounds(Eigen::Ref<VecX> lower, Eigen::Ref<VecX> upper) const override {
+    lower.setConstant(-1.0);
+    upper.setConstant(1.0);
+  }
+  std::vector<std::vector<int>> rowColumns() const override {
+    std::vector<std::vector<int>> columns;
+    for (int k = 0; k < t_.nj; ++k) columns.push_back({t_.block(point_) * t_.nj + k, t_.block(point_ + 1) * t_.nj + k});
+    return columns;
+  }
+  void evaluate(const TrajectoryCache& cache, const ConstraintRows& out) const override {
+    out.g() = (cache.P.row(point_ + 1) - cache.P.row(point_)).transpose();
+    if (!cache.derivatives) return;
+    for (int k = 0; k < t_.nj; ++k) {
+      out.jacobian()(k, t_.block(point_) * t_.nj + k) = -1.0;
+      out.jacobian()(k, t_.block(point_ + 1) * t_.nj + k) = 1.0;
+    }
+  }
+
+ private:
+  const TrajectoryTranscription& t_;
+  int point_;
+};
+
+TEST_P(Derivatives, ATermRegisteredFromOutsideJoinsTheSumTheLayoutAndTheCheck) {
+  Fixture f;
+  const TrajectoryProblemSettings settings = smallProblem(GetParam());
+  TrajectoryProblem plain(f.data(), settings);
+  TrajectoryProblem extended(f.data(), settings);
+  const int point = 4, nj = f.model.nj;
+  const VecX reference = VecX::Constant(nj, 0.1);
+  extended.addCost(std::make_unique<ToyCost>(extended.transcription(), point, reference));
+  extended.addConstraint(std::make_unique<ToyConstraint>(extended.transcription(), point));
+  const VecX x = perturbedPoint(plain, f.model, 6);
+  extended.normaliseCosts(x);
+
+  // Layout: the cost after the built-in costs, the rows after the existing
+  // rows; every existing row keeps its place, bounds and structure.
+  const int costs = static_cast<int>(plain.costTerms().size());
+  const int ng = plain.constraintCount();
+  ASSERT_EQ(extended.constraintCount(), ng + nj);
+  ASSERT_EQ(extended.terms().size(), plain.terms().size() + 2);
+  for (std::size_t k = 0, e = 0; k < plain.terms().size(); ++k, ++e) {
+    if (static_cast<int>(k) == costs) ++e;  // the toy cost
+    EXPECT_EQ(extended.terms()[e].name, plain.terms()[k].name);
+    EXPECT_EQ(extended.terms()[e].index, plain.terms()[k].index);
+    EXPECT_EQ(extended.terms()[e].rows, plain.terms()[k].rows);
+  }
+  const auto& toy_cost = extended.terms()[costs];
+  EXPECT_EQ(toy_cost.name, "toy_cost");
+  EXPECT_TRUE(toy_cost.cost);
+  EXPECT_EQ(toy_cost.index, costs);
+  const auto& toy_rows = extended.terms().back();
+  EXPECT_EQ(toy_rows.name, "toy_rows");
+  EXPECT_EQ(toy_rows.index, ng);
+  EXPECT_EQ(toy_rows.rows, nj);
+  EXPECT_TRUE(extended.constraintLower().head(ng) == plain.constraintLower());
+  EXPECT_TRUE(extended.constraintUpper().head(ng) == plain.constraintUpper());
+  EXPECT_TRUE(extended.constraintLower().tail(nj) == VecX::Constant(nj, -1.0));
+  EXPECT_TRUE(extended.constraintUpper().tail(nj) == VecX::Constant(nj, 1.0));
+  for (int r = 0; r < ng; ++r) EXPECT_EQ(extended.rowColumns()[r], plain.rowColumns()[r]) << r;
+
+  // Values and derivatives: the built-in terms' unchanged (same bits), the
+  // toy's in closed form, the sum and the gradient including it.
+  ProblemEvaluation a, b;
+  plain.evaluate(x, a, true);
+  extended.evaluate(x, b, true);
+  EXPECT_TRUE(b.cost_terms.head(costs) == a.cost_terms);
+  EXPECT_TRUE(b.g.head(ng) == a.g);
+  EXPECT_TRUE(b.jacobian.topRows(ng) == a.jacobian);
+  const MatX P = plain.controlPoints(x);
+  const VecX e = P.row(point).transpose() - reference;
+  EXPECT_DOUBLE_EQ(b.cost_terms[costs], 2.0 * e.squaredNorm());
+  EXPECT_NEAR(b.cost, a.cost + 2.0 * e.squaredNorm(), 1e-12 * b.cost);
+  VecX toy_gradient = VecX::Zero(x.size());
+  toy_gradient.segment(plain.transcription().block(point) * nj, nj) = 4.0 * e;
+  EXPECT_TRUE(b.cost_term_gradients.row(costs).transpose() == toy_gradient);
+  EXPECT_LT((b.cost_gradient - a.cost_gradient - toy_gradient).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(b.g.tail(nj) == (P.row(point + 1) - P.row(point)).transpose());
+
+  // The check covers both, and is not vacuous for them.
+  const DerivativeCheck check = checkDerivatives(extended, x, 1e-6);
+  int seen = 0;
+  for (const auto& term : check.terms) {
+    if (term.name != "toy_cost" && term.name != "toy_rows") continue;
+    ++seen;
+    EXPECT_GT(term.scale, 0.0) << term.name;
+    EXPECT_LT(term.max_abs_error, 1e-6 * std::max(1.0, term.scale)) << term.name;
+    EXPECT_FALSE(term.outside_structure) << term.name;
+  }
+  EXPECT_EQ(seen, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(BaseModes, Derivatives, ::testing::Values(BaseMode::Free, BaseMode::Held),
