@@ -6,6 +6,14 @@
 /// so that one generic finite-difference check (checkDerivatives) covers
 /// every cost and constraint term, Crocoddyl-style.
 ///
+/// Terms. The problem is a sum of term objects (CostTerm, ConstraintTerm;
+/// Crocoddyl's cost sum and constraint manager are the model), each with its
+/// name, rows, bounds, structure, value and derivatives (and weight, for a
+/// cost), all reading one TrajectoryCache filled once per evaluation. The
+/// problem lays out the rows from the registered list in its order. Adding
+/// one: see TrajectoryProblem. The built-in terms (trajectory_terms.hpp,
+/// their names in brackets) are listed below.
+///
 /// Transcription. The joint trajectory is a clamped uniform cubic B-spline
 /// (joint_path.hpp) of n control points over a fixed duration T; the joints
 /// are fully actuated, so the spline itself is the motion (no dynamic
@@ -36,26 +44,30 @@
 ///   depends on the base pose at s_j depends on phi_j and the local control
 ///   points only, and the Jacobian stays banded.
 ///
-/// Cost terms (each normalised by its value at the initial guess, floored):
-/// - smoothness: integral of |q_ddot|^2 (exact quadratic form);
-/// - free: final drift |Log D_N|^2 / drift_scale^2 and the base rate
-///   integral of |w|^2 (disturbance along the way);
+/// Cost terms (each but the final drift normalised by its value at the
+/// initial guess, floored):
+/// - smoothness [smoothness]: integral of |q_ddot|^2 (exact quadratic form);
+/// - free: final drift |Log D_N|^2 / drift_scale^2 [final_drift] and the base
+///   rate integral of |w|^2 [base_rate] (disturbance along the way);
 /// - held: the integral of |T_B|^2 with T_B = dL/dt, L = A(q) q_dot (the base
-///   torque holding needs), by differences of L between grid points.
-/// Constraint terms:
-/// - drift (free): the defects above;
-/// - clearance: per grid point and category (arm-arm, arm-self, arm-base,
+///   torque holding needs), by differences of L between grid points
+///   [base_torque].
+/// Constraint terms, in the order of their rows:
+/// - drift (free) [drift_defects]: the defects above;
+/// - clearance [clearance]: per grid point and category (arm-arm, arm-self, arm-base,
 ///   arm-world, base-world: categories with pairs), the minimum signed
 ///   distance >= margin (after the pre-grasp the grasp model, which lets each
 ///   tool touch the target); gradient from the witness points
 ///   (collision/clearance.hpp) plus the base's motion;
-/// - grasp: every tool at its grasp frame at T (position and rotation
+/// - grasp [grasp]: every tool at its grasp frame at T (position and rotation
 ///   vector, equalities);
-/// - pre-grasp: every tool at its pre-grasp frame at the pre-grasp time;
-/// - approach: between them, each tool within a tolerance of the approach
+/// - pre-grasp [pregrasp]: every tool at its pre-grasp frame at the pre-grasp time;
+/// - approach [approach]: between them, each tool within a tolerance of the approach
 ///   line (two lateral components) and of the grasp orientation;
-/// - rates: the derivative's control points 3 (P_{i+1} - P_i) / (k_{i+4} -
-///   k_{i+1}) within the rate limits (linear; k the knots).
+/// - rates [rate_limits]: the derivative's control points 3 (P_{i+1} - P_i) /
+///   (k_{i+4} - k_{i+1}) within the rate limits (linear; k the knots);
+/// - clearance at the extra instants [clearance_refined], when there are any
+///   (TrajectoryProblemSettings::extra_clearance_times).
 #include <memory>
 #include <optional>
 #include <string>
@@ -320,11 +332,17 @@ class ConstraintTerm {
 /// Adding a term (say a moving target's): one class deriving from CostTerm
 /// or ConstraintTerm, constructed from the transcription (for the sizes,
 /// the sample weights and the variable columns), and one line registering
-/// it, in the constructor's list for a built-in term (the row layout, the
-/// bounds, the structure and terms() follow from the list) or
-/// `problem.addCost(...)` / `problem.addConstraint(...)` from outside; the
-/// generic derivative check then covers it like every other term. What
-/// several terms need from one evaluation belongs in TrajectoryCache.
+/// it: in the constructor's list for a built-in term,
+/// @code
+///   addCost(std::make_unique<MovingTargetCost>(t_));
+/// @endcode
+/// or `problem.addCost(...)` / `problem.addConstraint(...)` from outside.
+/// The row layout, the bounds, the structure and terms() follow from the
+/// list, and the generic derivative check covers the term like every other
+/// (tests/planning/test_trajectory_problem.cpp asserts that the terms it
+/// checks are the registered ones, and registers a toy cost and constraint
+/// from the test). What several terms need from one evaluation belongs in
+/// TrajectoryCache, filled in fillCache().
 class TrajectoryProblem : public DifferentiableProblem {
  public:
   TrajectoryProblem(TrajectoryProblemData data, TrajectoryProblemSettings settings);

@@ -1,10 +1,13 @@
 #pragma once
 /// @file
 /// The built-in terms of the trajectory problem (trajectory_problem.hpp has
-/// the transcription, the interface and what each term means); the
-/// problem's constructor registers them in this order, which is the order
-/// of the cost terms and of the constraint rows. Each holds a reference to
-/// the problem's transcription.
+/// the transcription, the interface and what each term means). The
+/// problem's constructor registers them; its order is the order of the cost
+/// terms and of the constraint rows. Each holds a reference to the
+/// problem's transcription, which outlives it.
+#include <algorithm>
+#include <memory>
+
 #include "planning/trajectory_problem.hpp"
 
 namespace srw {

@@ -7,7 +7,11 @@
 // (a toy cost and constraint) joins the sum, the layout and the check.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "collision/target_file.hpp"
 #include "core/kinematics.hpp"
