@@ -159,11 +159,12 @@ void TrajectoryProblem::layOut() {
   first_row_.clear();
   pointwise_.clear();
   int row = 0;
-  for (const auto& term : constraints_) {
+  for (std::size_t k = 0; k < constraints_.size(); ++k) {
+    const ConstraintTerm& term = *constraints_[k];
     first_row_.push_back(row);
-    terms_.push_back({term->name(), false, row, term->rows()});
-    if (term->pointwise()) pointwise_.push_back(term.get());
-    row += term->rows();
+    terms_.push_back({term.name(), false, row, term.rows()});
+    if (term.pointwise()) pointwise_.push_back(static_cast<int>(k));
+    row += term.rows();
   }
   ng_ = row;
 
@@ -359,13 +360,10 @@ void TrajectoryProblem::evaluate(const VecX& x, ProblemEvaluation& out, bool der
     rows.emplace_back(out, first_row_[k], constraints_[k]->rows());
     constraints_[k]->evaluate(cache, rows.back());
   }
-  std::vector<const ConstraintRows*> pointwise_rows;
-  for (std::size_t k = 0; k < constraints_.size(); ++k)
-    if (constraints_[k]->pointwise()) pointwise_rows.push_back(&rows[k]);
   parallelFor(t_.grid, cache.threads(), [&](int index, int worker_index) {
     TrajectoryCache::Worker& worker = cache.worker(worker_index);
     const int j = t_.grid - index;  // the end first: it has the most rows
-    for (std::size_t k = 0; k < pointwise_.size(); ++k) pointwise_[k]->evaluateAt(j, worker, cache, *pointwise_rows[k]);
+    for (int k : pointwise_) constraints_[k]->evaluateAt(j, worker, cache, rows[k]);
   });
 }
 

@@ -409,7 +409,7 @@ class TrajectoryProblem : public DifferentiableProblem {
   std::vector<std::unique_ptr<CostTerm>> costs_;
   std::vector<std::unique_ptr<ConstraintTerm>> constraints_;
   std::vector<int> first_row_;  ///< per constraint term
-  std::vector<const ConstraintTerm*> pointwise_;  ///< the terms with work per grid point
+  std::vector<int> pointwise_;  ///< the constraint terms with work per grid point
   const ConstraintTerm* grid_clearance_ = nullptr;  ///< the rows relaxClearanceBounds relaxes
   int ng_ = 0;
   std::vector<Term> terms_;
