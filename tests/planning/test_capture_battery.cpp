@@ -68,8 +68,9 @@ TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
           EXPECT_EQ(plan.status, PlanStatus::Unreachable);
           // The planner names the first arm it finds out of reach, which
           // may be another than the one of the proof.
-          if (plan.unreachable_arm == feasibility.arm)
+          if (plan.unreachable_arm == feasibility.arm) {
             EXPECT_GE(plan.out_of_reach, feasibility.unreachable_lower_bound - 1e-3);
+          }
           break;
         default:  // reachable or undetermined: any status, a success verified (above)
           break;

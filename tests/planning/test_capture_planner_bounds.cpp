@@ -127,7 +127,9 @@ TEST(CapturePlanBounds, PositionsRatesAndTorquesStayWithinThePlannersOwnBounds) 
   // planner multiplies by 1 + 1e-9 for round-off), it was slowed exactly to
   // the binding rate or torque share, no more: some sample sits at it.
   RecordProperty("time_scale", std::to_string(p.plan.time_scale));
-  if (p.plan.time_scale > 1.0 + 1e-6) EXPECT_GT(std::max(peak_rate_share, peak_torque_share), 0.97);
+  if (p.plan.time_scale > 1.0 + 1e-6) {
+    EXPECT_GT(std::max(peak_rate_share, peak_torque_share), 0.97);
+  }
 }
 
 TEST(CapturePlanBounds, InverseKinematicsOutputsAreWithinTheBoundsAndSolveTheirFrames) {
