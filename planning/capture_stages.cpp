@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <utility>
 
@@ -139,6 +140,38 @@ std::optional<std::vector<VecX>> resample(const CaptureSetup& setup, const GoalS
   return other.waypoints;
 }
 
+constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
+
+std::string fixed(double value, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
+}
+
+// Where an inverse-kinematics solve of several arms stopped: the arm whose
+// tool stays farthest from its frame (position first), at the base pose the
+// centre of mass gives. "arm2's tool stays 0.0031 m and 1.2 deg from ...".
+std::string worstToolMiss(const CaptureSetup& setup, Data& data, BaseMotionData& base,
+                          const std::vector<std::optional<Eigen::Isometry3d>>& frames, const VecX& joints,
+                          const std::string& frame_name) {
+  const Model& model = *setup.model;
+  const VecX q = configurationWithCenterOfMass(model, base, setup.placement.R_IB, setup.placement.c_I, joints);
+  int worst = -1;
+  Vec6 worst_error = Vec6::Zero();
+  for (std::size_t a = 0; a < frames.size(); ++a) {
+    if (!frames[a]) continue;
+    const Vec6 e = toolPoseError(model, data, static_cast<int>(a), *frames[a], q);
+    if (worst < 0 || e.head<3>().norm() > worst_error.head<3>().norm() ||
+        (e.head<3>().norm() == worst_error.head<3>().norm() && e.tail<3>().norm() > worst_error.tail<3>().norm())) {
+      worst = static_cast<int>(a);
+      worst_error = e;
+    }
+  }
+  if (worst < 0) return "no arm has a frame";
+  return model.arms[worst].name + "'s tool stays " + fixed(worst_error.head<3>().norm(), 4) + " m and " +
+         fixed(worst_error.tail<3>().norm() * kDegreesPerRadian, 2) + " deg from " + frame_name;
+}
+
 // The straight approach, computed from the grasp backwards: all tools move
 // back along their approach directions together, 1 cm per step.
 bool approachPath(const CaptureSetup& setup, Data& data, BaseMotionData& base, const VecX& grasp,
@@ -160,8 +193,18 @@ bool approachPath(const CaptureSetup& setup, Data& data, BaseMotionData& base, c
       goals[h.arm] = X;
     }
     const IkResult r = solveRobotIk(model, data, base, setup.placement, goals, joints, setup.bounds);
-    if (!r.converged || (r.joints - joints).norm() > 0.5) {
-      problem = "the straight approach leaves the arms' reach or jumps between postures";
+    const std::string where = fixed(s * longest, 2) + " m back from the grasp";
+    if (!r.converged) {
+      problem = "the straight approach leaves the arms' reach " + where + ": " +
+                worstToolMiss(setup, data, base, goals, r.joints, "its approach line");
+      return false;
+    }
+    Eigen::Index jump_joint = 0;
+    const double jump = (r.joints - joints).cwiseAbs().maxCoeff(&jump_joint);
+    if ((r.joints - joints).norm() > 0.5) {
+      problem = "the straight approach jumps between postures " + where + " (joint " +
+                model.bodies[model.joint_body[jump_joint]].name + " by " + fixed(jump * kDegreesPerRadian, 1) +
+                " deg in one 1 cm step: a singularity or a joint bound on the approach line)";
       return false;
     }
     joints = r.joints;
@@ -402,11 +445,15 @@ GoalSet findGoals(const CaptureSetup& setup) {
   const std::vector<GraspCombination> combinations =
       bestCombinations(problem, sets, grasp_checker, full_checker, options.combinations);
   if (setup.deadline.expired()) return outOfTime("combinations");
-  std::string last_problem;
+  // The message reports the best-scored combination's problem (they are
+  // tried best first): a fact about the target at the grasp sets'
+  // resolution, not about the order of the last attempts.
+  std::string best_problem;
+  int failed_combinations = 0;
   if (combinations.empty()) {
     GraspCombination best;
     best.posture.assign(arms, 0);
-    last_problem = "no combination of the arms' postures is clear of each other at the grasp and the pre-grasp "
+    best_problem = "no combination of the arms' postures is clear of each other at the grasp and the pre-grasp "
                    "(the best-scored one: " +
                    grasp_checker.closestPair(combinationJoints(problem, sets, best), -1) + ")";
   }
@@ -419,21 +466,28 @@ GoalSet findGoals(const CaptureSetup& setup) {
     const IkResult combined = solveRobotIk(model, data, base, setup.placement, setup.grasp_goals,
                                            combinationJoints(problem, sets, combination), setup.bounds);
     std::vector<VecX> approach;
+    std::string combination_problem;
     if (!combined.converged) {
-      last_problem = "the combined inverse kinematics did not converge";
+      combination_problem = "re-solved with every arm at its handle at once (the base recoils further than "
+                            "with one arm), " +
+                            worstToolMiss(setup, data, base, setup.grasp_goals, combined.joints, "its grasp frame");
     } else if (!grasp_checker.isValid(combined.joints)) {
-      last_problem = "the best combination, every arm at once, is closer than the margin: " +
-                     grasp_checker.closestPair(combined.joints, -1);
+      combination_problem = "with every arm at once, closer than the margin: " +
+                            grasp_checker.closestPair(combined.joints, -1);
     } else if (approachPath(setup, data, base, combined.joints, grasp_checker, full_checker, approach,
-                            last_problem)) {
+                            combination_problem)) {
       out.grasp_joints = combined.joints;
       out.pregrasp_joints = approach.front();
       out.approach_path = approach;
       out.combination = combination;
       return finish(PlanStatus::Success, "");
     }
+    if (failed_combinations++ == 0) best_problem = combination_problem;
   }
-  return finish(PlanStatus::GraspInCollision, "no goal posture clear by the margin: " + last_problem);
+  if (failed_combinations > 0) best_problem = "the best-scored combination: " + best_problem;
+  if (failed_combinations > 1)
+    best_problem += " (and " + std::to_string(failed_combinations - 1) + " more combinations failed)";
+  return finish(PlanStatus::GraspInCollision, "no goal posture clear by the margin: " + best_problem);
 }
 
 SamplingResult sampleToPregrasp(const CaptureSetup& setup, const GoalSet& goals) {

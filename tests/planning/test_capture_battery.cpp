@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <regex>
 
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
@@ -45,6 +46,7 @@ TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
     for (unsigned seed : {1u, 2u}) {
       CapturePlannerOptions options;
       options.seed = seed;
+      options.threads = seed == 1 ? 2 : 1;  // neither may change the outcome or its message
       options.time_budget = testing::wallTimeBudget(120.0);  // not what is tested here: a loaded machine must not turn it into a status
       plans.push_back(planCapture(model, bc.target, bc.start, options));
     }
@@ -77,6 +79,17 @@ TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
       }
     }
     EXPECT_EQ(plans[0].status, plans[1].status) << bc.description << ": the seed changed the outcome";
+    // A status before the sampling stage is a fact about the target: so is
+    // its message (which arm, which pair, how far), whatever the seed and
+    // the thread count; and a grasp_in_collision names an arm or a pair.
+    const PlanStatus goal_status = plans[0].status;
+    if (goal_status == PlanStatus::Unreachable || goal_status == PlanStatus::HandlePenetrates ||
+        goal_status == PlanStatus::GraspInCollision) {
+      EXPECT_EQ(plans[0].message, plans[1].message) << bc.description;
+    }
+    if (goal_status == PlanStatus::GraspInCollision) {
+      EXPECT_TRUE(std::regex_search(plans[0].message, std::regex("arm[0-9]"))) << plans[0].message;
+    }
     // An unreachable position is a least distance over all postures: never
     // more than one an independent search attains (random samples refined
     // by Newton steps on core's kinematics).
