@@ -33,6 +33,7 @@
 #include "core/state_file.hpp"
 #include "planning/capture_planner.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/reference_capture.hpp"
 #include "tests/support/reference_robot.hpp"
 #include "tests/support/wall_time.hpp"
 
@@ -43,10 +44,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 const Model& robot() { return testing::referenceRobot(); }
 const RobotState& stowed() { return testing::stowedState(); }
-const CaptureTarget& referenceTarget() {
-  static const CaptureTarget target = loadCaptureTarget(robot(), SRW_DATA_DIR "/targets/capture_reference.yaml");
-  return target;
-}
+const CaptureTarget& referenceTarget() { return testing::referenceCaptureTarget(); }
 
 int bodyIndex(const Model& model, const std::string& name) {
   for (std::size_t b = 0; b < model.bodies.size(); ++b)

@@ -12,6 +12,7 @@
 #include "core/base_motion.hpp"
 #include "core/kinematics.hpp"
 #include "planning/capture_stages.hpp"
+#include "tests/support/reference_capture.hpp"
 #include "tests/support/reference_robot.hpp"
 
 namespace srw {
@@ -21,10 +22,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 const Model& robot() { return testing::referenceRobot(); }
 const RobotState& stowed() { return testing::stowedState(); }
-const CaptureTarget& referenceTarget() {
-  static const CaptureTarget target = loadCaptureTarget(robot(), SRW_DATA_DIR "/targets/capture_reference.yaml");
-  return target;
-}
+const CaptureTarget& referenceTarget() { return testing::referenceCaptureTarget(); }
 
 RobotState withJoint(const RobotState& state, int joint, double value) {
   RobotState s = state;

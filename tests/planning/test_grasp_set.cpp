@@ -13,6 +13,7 @@
 #include "core/kinematics.hpp"
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
+#include "tests/support/reference_capture.hpp"
 #include "tests/support/reference_robot.hpp"
 #include "tests/support/wall_time.hpp"
 
@@ -23,7 +24,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 const Model& robot() { return testing::referenceRobot(); }
 const RobotState& stowed() { return testing::stowedState(); }
-CaptureTarget referenceTarget() { return loadCaptureTarget(robot(), SRW_DATA_DIR "/targets/capture_reference.yaml"); }
+CaptureTarget referenceTarget() { return testing::referenceCaptureTarget(); }
 
 // The reference target with arm `arm`'s handle moved by `shift` along its
 // approach (negative: out of the cube).
