@@ -391,7 +391,7 @@ DerivativeCheck checkDerivatives(DifferentiableProblem& problem, const VecX& x, 
   for (const auto& term : problem.terms()) {
     DerivativeCheck::TermError error;
     error.name = term.name;
-    const int first = term.cost ? term.index : term.index;
+    const int first = term.index;  // the cost term's index, or the first constraint row
     for (int r = 0; r < term.rows; ++r) {
       const int row = first + r;
       std::vector<bool> in_structure(nx, term.cost);
