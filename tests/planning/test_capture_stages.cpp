@@ -14,6 +14,7 @@
 #include "planning/capture_stages.hpp"
 #include "tests/support/reference_capture.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -131,6 +132,7 @@ TEST(CaptureStages, GoalStageNamesTheArmWhoseHandleIsOutOfReach) {
 TEST(CaptureStages, SamplingStageKeepsOmplsStatus) {
   CapturePlannerOptions options;
   options.threads = 1;
+  options.time_budget = testing::wallTimeBudget(20.0);
   {
     const CaptureSetup setup = checkedSetup(referenceTarget(), stowed(), options);
     const GoalSet goals = findGoals(setup);
@@ -148,7 +150,7 @@ TEST(CaptureStages, SamplingStageKeepsOmplsStatus) {
   const double stowed_elbow = stowed().q[7 + elbow];
   const RobotState start = withJoint(stowed(), elbow, stowed_elbow + 2.0 * kPi);
   options.default_position_limit = stowed_elbow + 2.0 * kPi + 0.1;
-  options.time_budget = 2.0;
+  options.time_budget = testing::wallTimeBudget(2.0);
   const CaptureSetup setup = checkedSetup(referenceTarget(), start, options);
   const GoalSet goals = findGoals(setup);
   ASSERT_TRUE(goals.found()) << goals.message;
@@ -168,6 +170,7 @@ TEST(CaptureStages, SamplingStageKeepsOmplsStatus) {
 TEST(CaptureStages, OptimisationStageReturnsAVerifiedTrajectoryThatAnImpossibleMarginFails) {
   CapturePlannerOptions options;
   options.threads = 1;
+  options.time_budget = testing::wallTimeBudget(20.0);
   const CaptureSetup setup = checkedSetup(referenceTarget(), stowed(), options);
   const GoalSet goals = findGoals(setup);
   ASSERT_TRUE(goals.found()) << goals.message;
