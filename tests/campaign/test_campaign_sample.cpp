@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "campaign/campaign_sample.hpp"
+#include "tests/support/wall_time.hpp"
 
 namespace srw {
 namespace {
@@ -83,7 +84,8 @@ TEST(RunSample, OverItsTimeBudgetIsRecordedAsTimedOut) {
 }
 
 TEST(RunSample, APlanThatFailsIsRecordedWithThePlannerStatus) {
-  const Campaign campaign = loadCampaignFile(kUnreachable);
+  Campaign campaign = loadCampaignFile(kUnreachable);
+  campaign.planner.time_budget = testing::wallTimeBudget(campaign.planner.time_budget);
   const nlohmann::json r = runSample(campaign, 0);
   EXPECT_EQ(r["outcome"], "failure");
   EXPECT_EQ(r["plan"]["status"], "unreachable") << r.dump(2);
