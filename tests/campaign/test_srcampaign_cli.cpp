@@ -104,9 +104,18 @@ TEST(SrcampaignCli, MpiTwoRanksGiveTheSameRecordsAndSummary) {
   const std::string out = dir.file("mpi2");
   // As CI runs: as root, on a machine with fewer cores than ranks perhaps.
   // A hung job (an MPI that never finalises) fails the test instead of CI.
-  const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 300 " +
-                              testing::shellQuoted(SRW_MPIEXEC) + " -np 2 --oversubscribe " +
-                              testing::shellQuoted(kApp);
+  std::string environment = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ";
+#ifdef SRW_SANITIZED_BUILD
+  // Open MPI 4.1 leaves ~20 kB allocated at MPI_Finalize, mostly from its
+  // MCA plugins, which it unloads before LeakSanitizer reports: their frames
+  // are "<unknown module>", so no suppression can match them. The ranks
+  // therefore run without leak detection (ASan's and UBSan's other checks
+  // stay on); srcampaign's own code is leak-checked by the thread and
+  // process runs above, which share every line but the MPI transport.
+  environment += "ASAN_OPTIONS=detect_leaks=0 ";
+#endif
+  const std::string command = environment + "timeout 300 " + testing::shellQuoted(SRW_MPIEXEC) +
+                              " -np 2 --oversubscribe " + testing::shellQuoted(kApp);
   const testing::CommandResult r =
       testing::runCommand("sh", {"-c", command + " \"$@\"", "sh", kExecute, "--output", out, "--threads", "1", "--quiet"},
                           dir.path());
