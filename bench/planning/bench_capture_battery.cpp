@@ -11,6 +11,7 @@
 //   missed_penetration   a penetrating handle not refused
 //   median_s, p95_s      planning time per call
 // SRW_BATTERY_CASES and SRW_BATTERY_SEEDS shrink it for a quick look;
+// SRW_BATTERY_GENERATOR_SEED draws another battery (default 2026);
 // SRW_BATTERY_ONLY=3,17,41 plans those cases alone (the classes and the
 // generator are unchanged); SRW_BATTERY_IPOPT_PRINT=5 shows Ipopt's log;
 // SRW_BATTERY_STALL_ITERATIONS and SRW_BATTERY_STALL_IMPROVEMENT override
@@ -46,7 +47,7 @@ struct Classified {
 const std::vector<Classified>& battery() {
   static const std::vector<Classified> cases = [] {
     const Model& model = testing::referenceRobot();
-    std::mt19937 rng(2026);
+    std::mt19937 rng(static_cast<unsigned>(environmentInt("SRW_BATTERY_GENERATOR_SEED", 2026)));
     const std::vector<testing::BatteryCase> generated = testing::captureBattery(
         model, testing::stowedState().q.tail(model.nj), rng, environmentInt("SRW_BATTERY_CASES", 64));
     std::vector<Classified> out;
