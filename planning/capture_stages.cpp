@@ -96,29 +96,35 @@ std::unique_ptr<JointPath> withinLimits(const CaptureSetup& setup, const JointPa
   return path.timeScaled(factor);
 }
 
-// The instants (in the unscaled trajectory's time) where a checked motion
-// came closer than the verification margin plus one resolution: the local
-// minima of its per-sample clearance, at most 8 more per call, none within
-// 1 % of the duration of one already there.
-void addClosestInstants(const CaptureSetup& setup, const std::vector<double>& time,
-                        const std::vector<double>& per_sample, double factor, double duration,
-                        std::vector<double>& instants) {
+// Clearance instants (in the unscaled trajectory's time) that refine the
+// grid where a checked motion came closer than the verification margin plus
+// one resolution: rows at a quarter, half and three quarters of every grid
+// interval with such a sample and of its two neighbours, and at each such
+// sample (none within a sixteenth of an interval of another). The grid points
+// are a second or more apart, and a link can sweep through a corner of the
+// target between two of them; a row at the deepest instant alone lets the
+// next optimum pass through beside it.
+void refineCloseIntervals(const CaptureSetup& setup, const std::vector<double>& time,
+                          const std::vector<double>& per_sample, double factor, double duration,
+                          double grid_interval, std::vector<double>& instants) {
   const double threshold = setup.verificationMargin() + setup.options->resolution;
-  std::vector<std::pair<double, double>> minima;  // (clearance, time)
-  for (std::size_t k = 1; k + 1 < per_sample.size() && k < time.size(); ++k)
-    if (per_sample[k] < threshold && per_sample[k] <= per_sample[k - 1] && per_sample[k] <= per_sample[k + 1])
-      minima.emplace_back(per_sample[k], time[k] / factor);
-  std::sort(minima.begin(), minima.end());
-  int added = 0;
-  for (const auto& [distance, t] : minima) {
-    if (added == 8) break;
-    if (!(t > 0.0 && t < duration)) continue;
-    bool near = false;
-    for (double existing : instants) near = near || std::abs(existing - t) < 0.01 * duration;
-    if (near) continue;
-    instants.push_back(t);
-    ++added;
+  const int intervals = static_cast<int>(std::lround(duration / grid_interval));
+  std::vector<bool> refine(intervals, false);
+  for (std::size_t k = 0; k < per_sample.size() && k < time.size(); ++k) {
+    if (!(per_sample[k] < threshold)) continue;
+    const int j = std::clamp(static_cast<int>(time[k] / factor / grid_interval), 0, intervals - 1);
+    for (int i = std::max(0, j - 1); i <= std::min(intervals - 1, j + 1); ++i) refine[i] = true;
   }
+  const auto add = [&](double t) {
+    bool near = false;
+    for (double existing : instants) near = near || std::abs(existing - t) < grid_interval / 16.0;
+    if (!near && t > 0.0 && t < duration) instants.push_back(t);
+  };
+  for (int j = 0; j < intervals; ++j)
+    if (refine[j])
+      for (int quarter = 1; quarter <= 3; ++quarter) add((j + 0.25 * quarter) * grid_interval);
+  for (std::size_t k = 0; k < per_sample.size() && k < time.size(); ++k)
+    if (per_sample[k] < threshold) add(time[k] / factor);
 }
 
 // Another path to the pre-grasp: the sampling stage again with a seed
@@ -597,6 +603,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
   // Grid points are ~T/N apart: a small allowance keeps the clearance at
   // the margin between them too (the verification checks it continuously).
   const double nlp_margin = setup.planning_margin + 0.005;
+  const double grid_interval = h / settings.subsamples;
 
   // Warm starts, in a fixed order, until one gives a verified plan: the
   // sampled path; joint-space straight to the pre-grasp where that is clear
@@ -604,10 +611,11 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
   // (another seed, derived from this one).
   // Each is solved once and, when its result is feasible but falls short of
   // the margin in the continuous or executed check, once more from its
-  // result (twice at most) with clearance rows added at the instants where
-  // the checked motion came closest (between the grid points, where the NLP
-  // did not look); an executed motion that reached the grasp but came too
-  // close also raises the margin by how far (at most 3 cm).
+  // result (twice at most) with clearance rows added between the grid
+  // points (where the NLP did not look) around the instants where the
+  // checked motion came too close; an executed motion that reached the
+  // grasp but came too close also raises the margin by how far (at most
+  // 3 cm).
   //
   // What one run hands to the next, all of it (the results so far are in
   // `out`: the last run's optimiser result, the last executed trajectory).
@@ -636,7 +644,9 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
     if (start_index == state.transfers.size()) {
       if (state.transfers.size() >= 3) break;
       std::optional<std::vector<VecX>> other = resample(setup, goals, out.resampling_time);
-      if (!other) break;
+      // Where the straight line is clear the sampler returns it again: the
+      // same warm start would give the same optimum.
+      if (!other || std::find(state.transfers.begin(), state.transfers.end(), *other) != state.transfers.end()) break;
       state.transfers.push_back(std::move(*other));
     }
     const PhasedPolyline reference(state.transfers[start_index], goals.approach_path, t_pre, T);
@@ -700,12 +710,12 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
         }
         const double shortfall = setup.verificationMargin() - execution.clearance.overall_minimum;
         if (shortfall > 0.0) state.margin += std::min(shortfall, 0.03) + 0.002;
-        addClosestInstants(setup, execution.executed.time, execution.clearance.per_sample, factor, T,
-                           state.extra_clearance_times);
+        refineCloseIntervals(setup, execution.executed.time, execution.clearance.per_sample, factor, T, grid_interval,
+                             state.extra_clearance_times);
         out.message = "execution check failed (" + execution.problem + ")";
       } else {
-        addClosestInstants(setup, candidate.samples.time, candidate.clearance.per_sample, factor, T,
-                           state.extra_clearance_times);
+        refineCloseIntervals(setup, candidate.samples.time, candidate.clearance.per_sample, factor, T, grid_interval,
+                             state.extra_clearance_times);
         out.message = "clearance re-check failed (" + candidate.clearance.violation + ")";
       }
       out.message += "; optimised again with margin " + std::to_string(state.margin) + " m and clearance rows at " +

@@ -114,5 +114,31 @@ TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
   EXPECT_GE(feasible, 2) << "the subset must hold goal-feasible cases, or it proves nothing about success";
 }
 
+// Case 31 of the battery drawn from generator seed 4242 (a cube turned by
+// roll 45 deg, handles on three faces): the first optimum is clear at every
+// grid point, but between two of them, a second apart, arm1's wrist sweeps
+// 2.5 cm into the target's edge. Rows at that instant alone let the next
+// optimum pass through beside it (how the planner failed this case on every
+// seed); the grid must be refined around it, and the plan verified.
+TEST(CaptureBattery, MotionThatSweepsThroughTheTargetBetweenGridPointsIsReplanned) {
+  const Model& model = testing::referenceRobot();
+  std::mt19937 rng(4242);
+  const std::vector<testing::BatteryCase> cases =
+      testing::captureBattery(model, testing::stowedState().q.tail(model.nj), rng, 32);
+  const testing::BatteryCase& bc = cases[31];
+  std::mt19937 classify_rng(7);
+  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 24, classify_rng).klass,
+            testing::FeasibilityClass::GoalFeasible)
+      << bc.description;
+  CapturePlannerOptions options;
+  options.time_budget = testing::wallTimeBudget(120.0);
+  const CapturePlan plan = planCapture(model, bc.target, bc.start, options);
+  SCOPED_TRACE(bc.description + ": " + planStatusName(plan.status) + ": " + plan.message);
+  EXPECT_GE(plan.optimizer_runs, 2) << "the first optimum no longer sweeps through: the case tests nothing";
+  EXPECT_EQ(plan.status, PlanStatus::Success);
+  EXPECT_TRUE(plan.execution.verified);
+  EXPECT_TRUE(plan.execution.clearance.clear) << plan.execution.clearance.violation;
+}
+
 }  // namespace
 }  // namespace srw
