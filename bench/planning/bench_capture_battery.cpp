@@ -12,6 +12,9 @@
 //   median_s, p95_s      planning time per call
 // SRW_BATTERY_CASES and SRW_BATTERY_SEEDS shrink it for a quick look;
 // SRW_BATTERY_GENERATOR_SEED draws another battery (default 2026);
+// SRW_BATTERY_ROBOT=two_arms (the reference without arm3) or light_base (its
+// base's mass and inertia halved) plans for another robot than the
+// reference (tests/support/robot_variants.hpp);
 // SRW_BATTERY_ONLY=3,17,41 plans those cases alone (the classes and the
 // generator are unchanged); SRW_BATTERY_IPOPT_PRINT=5 shows Ipopt's log;
 // SRW_BATTERY_STALL_ITERATIONS and SRW_BATTERY_STALL_IMPROVEMENT override
@@ -25,10 +28,13 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/robot_variants.hpp"
 
 namespace {
 
@@ -39,6 +45,18 @@ int environmentInt(const char* name, int fallback) {
   return value ? std::atoi(value) : fallback;
 }
 
+const Model& robot() {
+  static const Model model = [] {
+    const char* name = std::getenv("SRW_BATTERY_ROBOT");
+    const std::string variant = name ? name : "reference";
+    if (variant == "reference") return testing::referenceRobot();
+    if (variant == "two_arms") return testing::withoutLastArm(testing::referenceRobot());
+    if (variant == "light_base") return testing::withScaledBase(testing::referenceRobot(), 0.5);
+    throw std::invalid_argument("SRW_BATTERY_ROBOT: '" + variant + "' is none of reference, two_arms, light_base");
+  }();
+  return model;
+}
+
 struct Classified {
   testing::BatteryCase battery_case;
   testing::Feasibility feasibility;
@@ -46,10 +64,10 @@ struct Classified {
 
 const std::vector<Classified>& battery() {
   static const std::vector<Classified> cases = [] {
-    const Model& model = testing::referenceRobot();
+    const Model& model = robot();
     std::mt19937 rng(static_cast<unsigned>(environmentInt("SRW_BATTERY_GENERATOR_SEED", 2026)));
     const std::vector<testing::BatteryCase> generated = testing::captureBattery(
-        model, testing::stowedState().q.tail(model.nj), rng, environmentInt("SRW_BATTERY_CASES", 64));
+        model, testing::stowedState().q.segment(7, model.nj), rng, environmentInt("SRW_BATTERY_CASES", 64));
     std::vector<Classified> out;
     std::mt19937 classify_rng(7);
     for (const testing::BatteryCase& c : generated)
@@ -77,7 +95,7 @@ double percentile(std::vector<double> values, double p) {
 }
 
 void BM_CaptureBattery(benchmark::State& state) {
-  const Model& model = testing::referenceRobot();
+  const Model& model = robot();
   const std::vector<Classified>& cases = battery();
   const int seeds = environmentInt("SRW_BATTERY_SEEDS", 5);
   const std::set<int> only = onlyCases();
