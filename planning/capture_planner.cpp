@@ -135,8 +135,7 @@ void runStages(CaptureSetup& setup, CapturePlan& plan) {
   plan.final_tool_position_error = figures.final_tool_position_error;
   plan.final_tool_angle_error = figures.final_tool_angle_error;
   if (plan.status == PlanStatus::Success && options.base_mode == BaseMode::Free &&
-      plan.plan_figures.final_drift >
-          std::max(options.drift_reduction * plan.straight_figures.final_drift, options.drift_floor)) {
+      !driftReduced(options, plan.plan_figures.final_drift, plan.straight_figures.final_drift)) {
     plan.status = PlanStatus::DriftNotReduced;
     plan.message = "the plan's final drift " + std::to_string(plan.plan_figures.final_drift) + " rad is not 1/" +
                    std::to_string(static_cast<int>(std::lround(1.0 / options.drift_reduction))) +

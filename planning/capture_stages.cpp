@@ -631,6 +631,16 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
     // re-planned.
     bool executor_falls_short = false;
   } state;
+  // A verified plan whose drift is not reduced enough, while a run from it
+  // tries to do better.
+  struct KeptPlan {
+    std::unique_ptr<JointPath> trajectory;
+    Verification verification;
+    OptimizerResult optimizer;
+    int warm_start = -1;
+    double drift = 0.0;
+  };
+  std::optional<KeptPlan> kept;
   state.transfers.push_back(sampled_path);
   {
     CollisionChecker checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
@@ -699,7 +709,22 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
         const ExecutionCheck& execution = out.verification.execution;
         if (execution.verified) {
           out.verified = true;
-          break;
+          if (options.base_mode == BaseMode::Held || run == 2) break;
+          // Verified, but Ipopt may have stopped (iteration limit, stall)
+          // before the drift came down 20x: once more from this point, this
+          // plan kept unless the next is verified with less drift.
+          const double drift = finalDrift(out.verification.samples);
+          const double straight = finalDrift(
+              straightSamples(setup, out.verification.samples.joints.back(), out.trajectory->duration(), BaseMode::Free));
+          if (driftReduced(options, drift, straight)) break;
+          if (!kept || drift < kept->drift)
+            kept = KeptPlan{std::move(out.trajectory), std::move(out.verification), out.optimizer, out.warm_start,
+                            drift};
+          out.verified = false;
+          out.message = "verified, but the final drift " + std::to_string(drift) + " rad is not 1/" +
+                        std::to_string(static_cast<int>(std::lround(1.0 / options.drift_reduction))) +
+                        " of straight interpolation's " + std::to_string(straight) + " rad; optimised again";
+          continue;
         }
         const bool tracked = execution.final_position_error <= options.execution.position_tolerance &&
                              execution.final_angle_error <= options.execution.angle_tolerance &&
@@ -720,6 +745,16 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
       }
       out.message += "; optimised again with margin " + std::to_string(state.margin) + " m and clearance rows at " +
                      std::to_string(state.extra_clearance_times.size()) + " more instants";
+    }
+    if (kept) {  // a verified plan: no other warm start; the one with less drift
+      if (!out.verified || kept->drift < finalDrift(out.verification.samples)) {
+        out.trajectory = std::move(kept->trajectory);
+        out.verification = std::move(kept->verification);
+        out.optimizer = std::move(kept->optimizer);
+        out.warm_start = kept->warm_start;
+        out.verified = true;
+      }
+      break;
     }
   }
   out.optimisation_time = secondsSince(t0) - out.verification_time;
@@ -759,9 +794,7 @@ PlanFigures planFigures(const CaptureSetup& setup, const GoalSet& goals, const S
   const WaypointPath sampled =
       WaypointPath::withLimits(fallbackWaypoints(goals, sampling), 0.8 * setup.rate_limit, setup.acceleration_limit);
   out.sampled = trajectoryFigures(model, sampleTrajectory(model, sampled, mode, R_IB, c_I), mode);
-  const VecX end = samples.joints.back();
-  const WaypointPath straight({setup.start_joints, end}, {duration});
-  const TrajectorySamples straight_samples = sampleTrajectory(model, straight, mode, R_IB, c_I);
+  const TrajectorySamples straight_samples = straightSamples(setup, samples.joints.back(), duration, mode);
   out.straight = trajectoryFigures(model, straight_samples, mode);
   out.straight_clearance = trajectoryClearanceFigures(*setup.full, *setup.grasp, straight_samples, pregrasp_time,
                                                       setup.verificationMargin(),
@@ -775,6 +808,11 @@ PlanFigures planFigures(const CaptureSetup& setup, const GoalSet& goals, const S
     out.final_tool_angle_error = std::max(out.final_tool_angle_error, e.tail<3>().norm());
   }
   return out;
+}
+
+TrajectorySamples straightSamples(const CaptureSetup& setup, const VecX& end_joints, double duration, BaseMode mode) {
+  const WaypointPath straight({setup.start_joints, end_joints}, {duration});
+  return sampleTrajectory(*setup.model, straight, mode, setup.placement.R_IB, setup.placement.c_I);
 }
 
 JointTrajectory samplesTrajectory(const Model& model, const TrajectorySamples& s, BaseMode mode, const Mat3& R_IB0) {

@@ -16,6 +16,7 @@
 ///
 /// The deadline is one object in the set-up, started with it; every stage
 /// polls it (the stage functions are const: polling does not change it).
+#include <algorithm>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -174,6 +175,18 @@ struct PlanFigures {
 };
 PlanFigures planFigures(const CaptureSetup& setup, const GoalSet& goals, const SamplingResult& sampling,
                         const TrajectorySamples& samples, double duration, double pregrasp_time, BaseMode mode);
+
+/// Straight joint-space interpolation from the start to `end_joints` over
+/// `duration` [s], sampled in `mode` (what a plan's drift is measured
+/// against).
+TrajectorySamples straightSamples(const CaptureSetup& setup, const VecX& end_joints, double duration, BaseMode mode);
+
+/// Free base: a plan's final drift is reduced enough when it is at most
+/// `drift_reduction` times straight interpolation's, or below `drift_floor`
+/// [rad].
+inline bool driftReduced(const CapturePlannerOptions& options, double plan_drift, double straight_drift) {
+  return plan_drift <= std::max(options.drift_reduction * straight_drift, options.drift_floor);
+}
 
 /// The control format's trajectory of samples (planTrajectory's, without a
 /// plan): base attitude reference from the samples (free) or R_IB0 (held).

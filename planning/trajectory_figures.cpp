@@ -49,6 +49,10 @@ TrajectorySamples sampleTrajectory(const Model& model, const JointPath& path, Ba
   return s;
 }
 
+double finalDrift(const TrajectorySamples& s) {
+  return so3::log(s.R_IB_free.front().transpose() * s.R_IB_free.back()).norm();
+}
+
 TrajectoryFigures trajectoryFigures(const Model& model, const TrajectorySamples& s, BaseMode mode) {
   TrajectoryFigures f;
   Data data(model);

@@ -39,6 +39,9 @@ TrajectorySamples sampleTrajectory(const Model& model, const JointPath& path, Ba
                                    const Vec3& c_I, int per_interval = 8, int minimum_samples = 200,
                                    int refinement = 4);
 
+/// Free base: |Log(R_0^T R(T))| of the samples' attitude [rad].
+double finalDrift(const TrajectorySamples& samples);
+
 struct TrajectoryFigures {
   double duration = 0.0;              ///< [s]
   double final_drift = 0.0;           ///< free base: |Log(R_0^T R(T))| [rad]

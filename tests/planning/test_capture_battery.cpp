@@ -127,7 +127,7 @@ TEST(CaptureBattery, MotionThatSweepsThroughTheTargetBetweenGridPointsIsReplanne
       testing::captureBattery(model, testing::stowedState().q.tail(model.nj), rng, 32);
   const testing::BatteryCase& bc = cases[31];
   std::mt19937 classify_rng(7);
-  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 24, classify_rng).klass,
+  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 48, classify_rng).klass,
             testing::FeasibilityClass::GoalFeasible)
       << bc.description;
   CapturePlannerOptions options;
@@ -138,6 +138,32 @@ TEST(CaptureBattery, MotionThatSweepsThroughTheTargetBetweenGridPointsIsReplanne
   EXPECT_EQ(plan.status, PlanStatus::Success);
   EXPECT_TRUE(plan.execution.verified);
   EXPECT_TRUE(plan.execution.clearance.clear) << plan.execution.clearance.violation;
+}
+
+// Case 48 of the battery drawn from generator seed 31337, planner seed 1:
+// the first optimum is verified, but Ipopt stops at its iteration limit
+// with the final drift 1/20.6 of straight interpolation's, short of 1/20
+// (drift_not_reduced, though the other four seeds succeed). A verified plan
+// whose drift is not yet reduced is optimised again from its point.
+TEST(CaptureBattery, VerifiedPlanWhoseDriftIsNotYetReducedIsOptimisedFurther) {
+  const Model& model = testing::referenceRobot();
+  std::mt19937 rng(31337);
+  const std::vector<testing::BatteryCase> cases =
+      testing::captureBattery(model, testing::stowedState().q.tail(model.nj), rng, 49);
+  const testing::BatteryCase& bc = cases[48];
+  std::mt19937 classify_rng(7);
+  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 48, classify_rng).klass,
+            testing::FeasibilityClass::GoalFeasible)
+      << bc.description;
+  CapturePlannerOptions options;
+  options.seed = 1;
+  options.time_budget = testing::wallTimeBudget(120.0);
+  const CapturePlan plan = planCapture(model, bc.target, bc.start, options);
+  SCOPED_TRACE(bc.description + ": " + planStatusName(plan.status) + ": " + plan.message);
+  EXPECT_GE(plan.optimizer_runs, 2) << "the first optimum is reduced enough now: the case tests nothing";
+  ASSERT_EQ(plan.status, PlanStatus::Success);
+  EXPECT_TRUE(plan.execution.verified);
+  EXPECT_LE(plan.plan_figures.final_drift, options.drift_reduction * plan.straight_figures.final_drift);
 }
 
 }  // namespace
