@@ -153,8 +153,9 @@ struct CapturePlan {
   SamplingPlanResult sampling;     ///< the sampling stage's OMPL run (its own status name in sampling.status)
   OptimizerResult optimizer;       ///< the optimisation stage's last Ipopt run
   int optimizer_runs = 0;
-  /// The warm start the result came from: 0 the sampled path, 1 straight to
-  /// the pre-grasp (when clear), 2 a second sampled path; -1 none ran.
+  /// The warm start the result came from, in the order tried: 0 the sampled
+  /// path, then straight to the pre-grasp (when clear), then other sampled
+  /// paths, three in all at most; -1 none ran.
   int warm_start = -1;
 
   // Figures (when a trajectory exists): of the plan, of the sampled path

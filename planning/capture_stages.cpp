@@ -128,16 +128,18 @@ void refineCloseIntervals(const CaptureSetup& setup, const std::vector<double>& 
 }
 
 // Another path to the pre-grasp: the sampling stage again with a seed
-// derived from the plan's (so the plan still depends on its seed alone).
-// OMPL's time is added to `time`.
-std::optional<std::vector<VecX>> resample(const CaptureSetup& setup, const GoalSet& goals, double& time) {
+// derived from the plan's and from `attempt` (1, 2, ...: each call another
+// path, and the plan still depends on its seed alone). OMPL's time is added
+// to `time`.
+std::optional<std::vector<VecX>> resample(const CaptureSetup& setup, const GoalSet& goals, unsigned attempt,
+                                          double& time) {
   if (setup.deadline.remaining() <= 0.0) return std::nullopt;
   const CapturePlannerOptions& options = *setup.options;
   CollisionChecker checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
                            options.resolution);
   SamplingPlannerOptions sampling;
   sampling.planner = options.planner;
-  sampling.seed = options.seed * 2654435761u + 1u;
+  sampling.seed = options.seed * 2654435761u + attempt;
   sampling.time_budget = 0.25 * setup.deadline.remaining();
   const SamplingPlanResult other =
       planJointPath(checker, setup.bounds, setup.start_joints, goals.pregrasp_joints, sampling);
@@ -607,8 +609,8 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
 
   // Warm starts, in a fixed order, until one gives a verified plan: the
   // sampled path; joint-space straight to the pre-grasp where that is clear
-  // (unless the sampled path is that already); a second sampled path
-  // (another seed, derived from this one).
+  // (unless the sampled path is that already); other sampled paths (seeds
+  // derived from this one), three warm starts in all.
   // Each is solved once and, when its result is feasible but falls short of
   // the margin in the continuous or executed check, once more from its
   // result (twice at most) with clearance rows added between the grid
@@ -630,6 +632,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
     // motion that tracked the plan to the grasp but came too close is
     // re-planned.
     bool executor_falls_short = false;
+    unsigned resamples = 0;  // paths asked of the sampler so far
   } state;
   // A verified plan whose drift is not reduced enough, while a run from it
   // tries to do better.
@@ -641,6 +644,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
     double drift = 0.0;
   };
   std::optional<KeptPlan> kept;
+  constexpr int kRuns = 3;  // per warm start: the first solve and two re-solves from its result
   state.transfers.push_back(sampled_path);
   {
     CollisionChecker checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,
@@ -653,7 +657,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
        ++start_index) {
     if (start_index == state.transfers.size()) {
       if (state.transfers.size() >= 3) break;
-      std::optional<std::vector<VecX>> other = resample(setup, goals, out.resampling_time);
+      std::optional<std::vector<VecX>> other = resample(setup, goals, ++state.resamples, out.resampling_time);
       // Where the straight line is clear the sampler returns it again: the
       // same warm start would give the same optimum.
       if (!other || std::find(state.transfers.begin(), state.transfers.end(), *other) != state.transfers.end()) break;
@@ -662,7 +666,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
     const PhasedPolyline reference(state.transfers[start_index], goals.approach_path, t_pre, T);
     state.margin = nlp_margin;
     state.extra_clearance_times.clear();
-    for (int run = 0; run < 3 && setup.deadline.remaining() > 0.0; ++run) {
+    for (int run = 0; run < kRuns && setup.deadline.remaining() > 0.0; ++run) {
       TrajectoryProblemSettings run_settings = settings;
       run_settings.margin = state.margin;
       run_settings.extra_clearance_times = state.extra_clearance_times;
@@ -709,7 +713,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
         const ExecutionCheck& execution = out.verification.execution;
         if (execution.verified) {
           out.verified = true;
-          if (options.base_mode == BaseMode::Held || run == 2) break;
+          if (options.base_mode == BaseMode::Held || run == kRuns - 1) break;
           // Verified, but Ipopt may have stopped (iteration limit, stall)
           // before the drift came down 20x: once more from this point, this
           // plan kept unless the next is verified with less drift.

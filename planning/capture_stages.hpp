@@ -142,11 +142,11 @@ struct OptimisedTrajectory {
   Verification verification;  ///< of `trajectory`
   OptimizerResult optimizer;  ///< the last run's
   int runs = 0;               ///< Ipopt solves
-  int warm_start = -1;        ///< of the last run: 0 sampled, 1 straight, 2 second sampled path; -1 none ran
+  int warm_start = -1;        ///< of the last run, in the order tried (CapturePlan::warm_start); -1 none ran
   std::string message;        ///< why the last run did not verify (empty: none failed)
   double optimisation_time = 0.0;  ///< [s] wall time, the verification's excluded
   double verification_time = 0.0;  ///< [s] wall time of the checks inside the loop
-  double resampling_time = 0.0;    ///< [s] OMPL's, for the second sampled path
+  double resampling_time = 0.0;    ///< [s] OMPL's, for the other sampled paths
 };
 OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet& goals,
                                        const SamplingResult& sampling);
