@@ -675,7 +675,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
       problem.normaliseCosts(x0);
       // Half the resolution above what the verification needs: a posture
       // at the relaxed bound keeps some room for the motion between samples.
-      problem.relaxClearanceBounds(x0, setup.verificationMargin() + 0.5 * options.resolution);
+      problem.relaxClearanceBounds(x0, setup.verificationMargin() + 0.5 * options.resolution, &reference);
       OptimizerOptions optimizer = options.optimizer;
       optimizer.deadline = setup.deadline;
       out.optimizer = optimize(problem, problem.variableLower(), problem.variableUpper(), problem.constraintLower(),

@@ -273,12 +273,25 @@ void TrajectoryProblem::normaliseCosts(const VecX& x) {
   }
 }
 
-void TrajectoryProblem::relaxClearanceBounds(const VecX& x, double floor) {
+void TrajectoryProblem::relaxClearanceBounds(const VecX& x, double floor, const JointPath* reference) {
   ProblemEvaluation e;
   evaluate(x, e, false);
   const auto it = std::find_if(constraints_.begin(), constraints_.end(),
                                [&](const auto& term) { return term.get() == grid_clearance_; });
   const int first = first_row_[it - constraints_.begin()];
+  if (reference) {
+    // The same rows at the reference's joints from the pre-grasp on (x's
+    // drift): the cache evaluate(x) filled, those joints replaced.
+    ProblemEvaluation at_reference;
+    at_reference.g = e.g;
+    TrajectoryCache& cache = *cache_;
+    const ConstraintRows rows(at_reference, first, grid_clearance_->rows());
+    for (int j = t_.pre_index; j <= t_.grid; ++j) {
+      cache.q[j] = reference->position(t_.settings.duration * j / t_.grid);
+      grid_clearance_->evaluateAt(j, cache.worker(0), cache, rows);
+    }
+    e.g = e.g.cwiseMin(at_reference.g);
+  }
   for (int r = first; r < first + grid_clearance_->rows(); ++r)
     if (e.g[r] < g_lower_[r]) g_lower_[r] = std::max(floor, e.g[r]);
 }

@@ -384,9 +384,14 @@ class TrajectoryProblem : public DifferentiableProblem {
   /// Lowers each grid clearance row's bound (the margin) to its value at x
   /// where x is closer, but never below `floor`: a start, pre-grasp or grasp
   /// posture just inside the margin's allowance stays feasible, and nothing
-  /// may come closer than `floor`. The rows at the extra instants keep the
-  /// margin (they are there because an earlier solution came too close).
-  void relaxClearanceBounds(const VecX& x, double floor);
+  /// may come closer than `floor`. From the pre-grasp on, where the goal and
+  /// the approach pin the posture, also to the value at `reference`'s joints
+  /// (the pre-grasp and the approach themselves; x, a spline fitted through
+  /// the corner at the pre-grasp, can be centimetres off them and clearer
+  /// than they are). The
+  /// rows at the extra instants keep the margin (they are there because an
+  /// earlier solution came too close).
+  void relaxClearanceBounds(const VecX& x, double floor, const JointPath* reference = nullptr);
 
   MatX controlPoints(const VecX& x) const { return t_.controlPoints(x); }
   CubicBSplinePath path(const VecX& x) const;

@@ -24,6 +24,7 @@
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
 #include "tests/support/reference_robot.hpp"
+#include "tests/support/robot_variants.hpp"
 #include "tests/support/wall_time.hpp"
 
 namespace srw {
@@ -164,6 +165,33 @@ TEST(CaptureBattery, VerifiedPlanWhoseDriftIsNotYetReducedIsOptimisedFurther) {
   ASSERT_EQ(plan.status, PlanStatus::Success);
   EXPECT_TRUE(plan.execution.verified);
   EXPECT_LE(plan.plan_figures.final_drift, options.drift_reduction * plan.straight_figures.final_drift);
+}
+
+// Another robot (the reference without arm3), case 62 of its battery from
+// generator seed 2026, planner seed 1: both handles on the face toward the
+// robot, the pre-grasp postures 2.2 cm apart. The warm start (a spline
+// fitted through the corner at the pre-grasp) is 2 cm off the pre-grasp and
+// clearer there than the pre-grasp can be; the clearance bounds relaxed to
+// the warm start's values made every warm start infeasible
+// (optimizer_not_converged on seeds 1 and 2 of 5). From the pre-grasp on the
+// bounds now also admit the pre-grasp and approach postures themselves.
+TEST(CaptureBattery, PreGraspPosturesCloserThanTheWarmStartStayFeasible) {
+  const Model model = testing::withoutLastArm(testing::referenceRobot());
+  std::mt19937 rng(2026);
+  const std::vector<testing::BatteryCase> cases =
+      testing::captureBattery(model, testing::stowedState().q.segment(7, model.nj), rng, 63);
+  const testing::BatteryCase& bc = cases[62];
+  std::mt19937 classify_rng(7);
+  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 48, classify_rng).klass,
+            testing::FeasibilityClass::GoalFeasible)
+      << bc.description;
+  CapturePlannerOptions options;
+  options.seed = 1;
+  options.time_budget = testing::wallTimeBudget(120.0);
+  const CapturePlan plan = planCapture(model, bc.target, bc.start, options);
+  SCOPED_TRACE(bc.description + ": " + planStatusName(plan.status) + ": " + plan.message);
+  EXPECT_EQ(plan.status, PlanStatus::Success);
+  EXPECT_TRUE(plan.execution.verified);
 }
 
 }  // namespace

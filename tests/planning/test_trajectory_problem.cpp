@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "collision/clearance.hpp"
 #include "collision/target_file.hpp"
+#include "core/base_motion.hpp"
 #include "core/kinematics.hpp"
 #include "core/robot_file.hpp"
 #include "core/state_file.hpp"
@@ -296,6 +298,52 @@ TEST(DerivativeCheck, FlagsAWrongDerivative) {
     else
       EXPECT_LT(t.max_abs_error, 1e-6 * std::max(1.0, t.scale)) << t.name;
   }
+}
+
+// relaxClearanceBounds with a reference: from the pre-grasp's grid point on
+// (where the goal and the approach pin the posture) each row's bound is at
+// most that category's clearance at the reference's joints, computed here
+// with the collision library directly; before it, the point's own value.
+// The margin (0.5 m) puts every row below it, the floor (0) never binds.
+TEST(RelaxedClearanceBounds, FromThePreGraspOnAdmitTheReferencePostures) {
+  Fixture f;
+  TrajectoryProblemSettings settings = smallProblem(BaseMode::Held);
+  settings.margin = 0.5;
+  TrajectoryProblem problem(f.data(), settings);
+  const VecX x = perturbedPoint(problem, f.model, 5);
+  VecX other_end(f.model.nj);
+  for (int a = 0; a < 3; ++a) other_end.segment(7 * a, 7) << -0.2, 1.1, -1.6, 0.1, 0.6, -0.3, 0.2;
+  const WaypointPath reference({problem.data().start_joints, other_end}, {problem.duration()});
+
+  ProblemEvaluation at_x;
+  problem.evaluate(x, at_x, false);
+  const auto term = std::find_if(problem.terms().begin(), problem.terms().end(),
+                                 [](const auto& t) { return t.name == "clearance"; });
+  ASSERT_NE(term, problem.terms().end());
+  problem.relaxClearanceBounds(x, 0.0, &reference);
+
+  const TrajectoryTranscription& t = problem.transcription();
+  const int categories = static_cast<int>(t.categories.size());
+  BaseMotionData base(f.model);
+  CollisionData full(f.full), grasp(f.grasp);
+  int closer_at_reference = 0;
+  for (int r = 0; r < term->rows; ++r) {
+    const int j = r / categories + 1, row = term->index + r;
+    const double lower = problem.constraintLower()[row];
+    if (j < t.pre_index) {
+      EXPECT_DOUBLE_EQ(lower, std::min(settings.margin, at_x.g[row])) << "grid point " << j;
+      continue;
+    }
+    const VecX q = configurationWithCenterOfMass(f.model, base, problem.data().R_IB0, problem.data().c_I,
+                                                 reference.position(problem.duration() * j / t.grid));
+    const ClearanceResult result = clearance(j > t.pre_index ? f.grasp : f.full, j > t.pre_index ? grasp : full, q);
+    const PairDistance& pair = result.category(t.categories[r % categories]);
+    if (pair.pair < 0) continue;
+    EXPECT_LE(lower, pair.distance + 1e-9) << "grid point " << j;
+    EXPECT_LE(lower, at_x.g[row]) << "grid point " << j;
+    closer_at_reference += pair.distance < at_x.g[row] - 1e-3;
+  }
+  EXPECT_GT(closer_at_reference, 0) << "the reference is nowhere closer than x: the test proves nothing";
 }
 
 }  // namespace
