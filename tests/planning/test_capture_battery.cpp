@@ -20,6 +20,7 @@
 
 #include <random>
 #include <regex>
+#include <string>
 
 #include "planning/capture_planner.hpp"
 #include "tests/support/capture_battery.hpp"
@@ -115,6 +116,34 @@ TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
   EXPECT_GE(feasible, 2) << "the subset must hold goal-feasible cases, or it proves nothing about success";
 }
 
+// One case of a battery, the class the independent classifier gives it
+// (48 restarts, its own generator) and the plan of planner seed `seed`: the
+// cases below are ones the planner once failed, each for a reason of its own.
+struct PlannedCase {
+  testing::BatteryCase battery_case;
+  testing::FeasibilityClass klass;
+  CapturePlannerOptions options;
+  CapturePlan plan;
+};
+
+PlannedCase planBatteryCase(const Model& model, unsigned generator_seed, int index, unsigned seed) {
+  std::mt19937 rng(generator_seed);
+  PlannedCase out;
+  out.battery_case =
+      testing::captureBattery(model, testing::stowedState().q.segment(7, model.nj), rng, index + 1)[index];
+  std::mt19937 classify_rng(7);
+  out.klass = testing::classifyCase(model, out.battery_case, CapturePlannerOptions().margin, 48, classify_rng).klass;
+  out.options.seed = seed;
+  out.options.time_budget = testing::wallTimeBudget(120.0);
+  out.plan = planCapture(model, out.battery_case.target, out.battery_case.start, out.options);
+  return out;
+}
+
+std::string describe(const PlannedCase& c) {
+  return c.battery_case.description + " [" + testing::feasibilityClassName(c.klass) + "]: " +
+         planStatusName(c.plan.status) + ": " + c.plan.message;
+}
+
 // Case 31 of the battery drawn from generator seed 4242 (a cube turned by
 // roll 45 deg, handles on three faces): the first optimum is clear at every
 // grid point, but between two of them, a second apart, arm1's wrist sweeps
@@ -122,23 +151,13 @@ TEST(CaptureBattery, FirstCasesAgreeWithTheirIndependentClassOnTwoSeeds) {
 // optimum pass through beside it (how the planner failed this case on every
 // seed); the grid must be refined around it, and the plan verified.
 TEST(CaptureBattery, MotionThatSweepsThroughTheTargetBetweenGridPointsIsReplanned) {
-  const Model& model = testing::referenceRobot();
-  std::mt19937 rng(4242);
-  const std::vector<testing::BatteryCase> cases =
-      testing::captureBattery(model, testing::stowedState().q.tail(model.nj), rng, 32);
-  const testing::BatteryCase& bc = cases[31];
-  std::mt19937 classify_rng(7);
-  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 48, classify_rng).klass,
-            testing::FeasibilityClass::GoalFeasible)
-      << bc.description;
-  CapturePlannerOptions options;
-  options.time_budget = testing::wallTimeBudget(120.0);
-  const CapturePlan plan = planCapture(model, bc.target, bc.start, options);
-  SCOPED_TRACE(bc.description + ": " + planStatusName(plan.status) + ": " + plan.message);
-  EXPECT_GE(plan.optimizer_runs, 2) << "the first optimum no longer sweeps through: the case tests nothing";
-  EXPECT_EQ(plan.status, PlanStatus::Success);
-  EXPECT_TRUE(plan.execution.verified);
-  EXPECT_TRUE(plan.execution.clearance.clear) << plan.execution.clearance.violation;
+  const PlannedCase c = planBatteryCase(testing::referenceRobot(), 4242, 31, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_GE(c.plan.optimizer_runs, 2) << "the first optimum no longer sweeps through: the case tests nothing";
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
+  EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
 }
 
 // Case 48 of the battery drawn from generator seed 31337, planner seed 1:
@@ -147,24 +166,13 @@ TEST(CaptureBattery, MotionThatSweepsThroughTheTargetBetweenGridPointsIsReplanne
 // (drift_not_reduced, though the other four seeds succeed). A verified plan
 // whose drift is not yet reduced is optimised again from its point.
 TEST(CaptureBattery, VerifiedPlanWhoseDriftIsNotYetReducedIsOptimisedFurther) {
-  const Model& model = testing::referenceRobot();
-  std::mt19937 rng(31337);
-  const std::vector<testing::BatteryCase> cases =
-      testing::captureBattery(model, testing::stowedState().q.tail(model.nj), rng, 49);
-  const testing::BatteryCase& bc = cases[48];
-  std::mt19937 classify_rng(7);
-  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 48, classify_rng).klass,
-            testing::FeasibilityClass::GoalFeasible)
-      << bc.description;
-  CapturePlannerOptions options;
-  options.seed = 1;
-  options.time_budget = testing::wallTimeBudget(120.0);
-  const CapturePlan plan = planCapture(model, bc.target, bc.start, options);
-  SCOPED_TRACE(bc.description + ": " + planStatusName(plan.status) + ": " + plan.message);
-  EXPECT_GE(plan.optimizer_runs, 2) << "the first optimum is reduced enough now: the case tests nothing";
-  ASSERT_EQ(plan.status, PlanStatus::Success);
-  EXPECT_TRUE(plan.execution.verified);
-  EXPECT_LE(plan.plan_figures.final_drift, options.drift_reduction * plan.straight_figures.final_drift);
+  const PlannedCase c = planBatteryCase(testing::referenceRobot(), 31337, 48, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_GE(c.plan.optimizer_runs, 2) << "the first optimum is reduced enough now: the case tests nothing";
+  ASSERT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
+  EXPECT_LE(c.plan.plan_figures.final_drift, c.options.drift_reduction * c.plan.straight_figures.final_drift);
 }
 
 // Another robot (the reference without arm3), case 62 of its battery from
@@ -176,22 +184,12 @@ TEST(CaptureBattery, VerifiedPlanWhoseDriftIsNotYetReducedIsOptimisedFurther) {
 // (optimizer_not_converged on seeds 1 and 2 of 5). From the pre-grasp on the
 // bounds now also admit the pre-grasp and approach postures themselves.
 TEST(CaptureBattery, PreGraspPosturesCloserThanTheWarmStartStayFeasible) {
-  const Model model = testing::withoutLastArm(testing::referenceRobot());
-  std::mt19937 rng(2026);
-  const std::vector<testing::BatteryCase> cases =
-      testing::captureBattery(model, testing::stowedState().q.segment(7, model.nj), rng, 63);
-  const testing::BatteryCase& bc = cases[62];
-  std::mt19937 classify_rng(7);
-  ASSERT_EQ(testing::classifyCase(model, bc, CapturePlannerOptions().margin, 48, classify_rng).klass,
-            testing::FeasibilityClass::GoalFeasible)
-      << bc.description;
-  CapturePlannerOptions options;
-  options.seed = 1;
-  options.time_budget = testing::wallTimeBudget(120.0);
-  const CapturePlan plan = planCapture(model, bc.target, bc.start, options);
-  SCOPED_TRACE(bc.description + ": " + planStatusName(plan.status) + ": " + plan.message);
-  EXPECT_EQ(plan.status, PlanStatus::Success);
-  EXPECT_TRUE(plan.execution.verified);
+  const Model two_arms = testing::withoutLastArm(testing::referenceRobot());
+  const PlannedCase c = planBatteryCase(two_arms, 2026, 62, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
 }
 
 }  // namespace
