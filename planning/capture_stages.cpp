@@ -467,30 +467,90 @@ GoalSet findGoals(const CaptureSetup& setup) {
   }
   Data data(model);
   BaseMotionData base(model);
-  for (const GraspCombination& combination : combinations) {
-    if (setup.deadline.expired()) return outOfTime("approaches");
-    // The sets placed the base with the other arms at their start; every
-    // arm at once moves it by a few centimetres more.
-    const IkResult combined = solveRobotIk(model, data, base, setup.placement, setup.grasp_goals,
-                                           combinationJoints(problem, sets, combination), setup.bounds);
-    std::vector<VecX> approach;
-    std::string combination_problem;
-    if (!combined.converged) {
-      combination_problem = "re-solved with every arm at its handle at once (the base recoils further than "
-                            "with one arm), " +
-                            worstToolMiss(setup, data, base, setup.grasp_goals, combined.joints, "its grasp frame");
-    } else if (!grasp_checker.isValid(combined.joints)) {
-      combination_problem = "with every arm at once, closer than the margin: " +
-                            grasp_checker.closestPair(combined.joints, -1);
-    } else if (approachPath(setup, data, base, combined.joints, grasp_checker, full_checker, approach,
-                            combination_problem)) {
-      out.grasp_joints = combined.joints;
-      out.pregrasp_joints = approach.front();
-      out.approach_path = approach;
-      out.combination = combination;
-      return finish(PlanStatus::Success, "");
+  // The first combined solve that leaves an arm short: that arm and the way
+  // its tool must still move [m, in I].
+  int short_arm = -1;
+  Vec3 shortfall_I = Vec3::Zero();
+  VecX short_joints;
+  // Tries the combinations in order; true once one gives the goal.
+  auto tryCombinations = [&](const std::vector<ArmGraspSet>& use_sets,
+                             const std::vector<GraspCombination>& candidates, const std::vector<std::vector<int>>& index) {
+    for (const GraspCombination& combination : candidates) {
+      if (setup.deadline.expired()) return false;
+      // The sets placed the base with the other arms at their start; every
+      // arm at once moves it by a few centimetres more.
+      const IkResult combined = solveRobotIk(model, data, base, setup.placement, setup.grasp_goals,
+                                             combinationJoints(problem, use_sets, combination), setup.bounds);
+      std::vector<VecX> approach;
+      std::string combination_problem;
+      if (!combined.converged) {
+        combination_problem = "re-solved with every arm at its handle at once (the base recoils further than "
+                              "with one arm), " +
+                              worstToolMiss(setup, data, base, setup.grasp_goals, combined.joints, "its grasp frame");
+        if (short_arm < 0) {
+          const VecX q = configurationWithCenterOfMass(model, base, setup.placement.R_IB, setup.placement.c_I,
+                                                       combined.joints);
+          for (int a : with_handle) {
+            const Vec3 e = toolPoseError(model, data, a, *setup.grasp_goals[a], q).head<3>();
+            if (short_arm < 0 || e.norm() > shortfall_I.norm()) short_arm = a, shortfall_I = e;
+          }
+          short_joints = combined.joints;
+        }
+      } else if (!grasp_checker.isValid(combined.joints)) {
+        combination_problem = "with every arm at once, closer than the margin: " +
+                              grasp_checker.closestPair(combined.joints, -1);
+      } else if (approachPath(setup, data, base, combined.joints, grasp_checker, full_checker, approach,
+                              combination_problem)) {
+        out.grasp_joints = combined.joints;
+        out.pregrasp_joints = approach.front();
+        out.approach_path = approach;
+        out.combination = combination;
+        for (int a = 0; a < arms; ++a)  // indices into the sets the goal set reports
+          if (!index[a].empty()) out.combination.posture[a] = index[a][combination.posture[a]];
+        return true;
+      }
+      if (failed_combinations++ == 0) best_problem = combination_problem;
     }
-    if (failed_combinations++ == 0) best_problem = combination_problem;
+    return false;
+  };
+  if (tryCombinations(sets, combinations, std::vector<std::vector<int>>(arms)))
+    return finish(PlanStatus::Success, "");
+  if (setup.deadline.expired()) return outOfTime("approaches");
+  // Every arm at once left one short (at the edge of its reach, the base
+  // recoiling further than the grasp sets assumed): the other arms' postures
+  // also place the base, through their centre of mass. Once more, with the
+  // other arms' postures ranked by how far they move the base the way the
+  // short arm's tool must still go,
+  //   dp_IB . e,  dp_IB = -R_IB (S_B(posture) - S_B(tried)) / m,
+  // the short arm's own set as it was.
+  if (short_arm >= 0 && shortfall_I.norm() > 0.0) {
+    const Vec3 direction = shortfall_I.normalized();
+    std::vector<ArmGraspSet> ranked = sets;
+    std::vector<std::vector<int>> index(arms);
+    ArmChainKinematics chain;
+    for (int a : with_handle) {
+      if (a == short_arm) continue;
+      const Arm& arm = model.arms[a];
+      armChainKinematics(model, a, short_joints.segment(arm.first_joint, arm.bodies.size()), chain);
+      const Vec3 S_tried = chain.S_B;
+      std::vector<std::pair<double, int>> order;
+      for (std::size_t k = 0; k < sets[a].postures.size(); ++k) {
+        armChainKinematics(model, a, sets[a].postures[k].joints, chain);
+        const Vec3 dp_IB = -setup.placement.R_IB * (chain.S_B - S_tried) / model.total_mass;
+        order.emplace_back(-dp_IB.dot(direction), static_cast<int>(k));
+      }
+      std::stable_sort(order.begin(), order.end());
+      ranked[a].postures.clear();
+      for (const auto& [key, k] : order) {
+        ranked[a].postures.push_back(sets[a].postures[k]);
+        ranked[a].postures.back().score = -key;
+        index[a].push_back(k);
+      }
+    }
+    const std::vector<GraspCombination> recoil_combinations =
+        bestCombinations(problem, ranked, grasp_checker, full_checker, options.combinations);
+    if (tryCombinations(ranked, recoil_combinations, index)) return finish(PlanStatus::Success, "");
+    if (setup.deadline.expired()) return outOfTime("approaches");
   }
   if (failed_combinations > 0) best_problem = "the best-scored combination: " + best_problem;
   if (failed_combinations > 1)

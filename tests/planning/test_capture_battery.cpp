@@ -192,5 +192,22 @@ TEST(CaptureBattery, PreGraspPosturesCloserThanTheWarmStartStayFeasible) {
   EXPECT_TRUE(c.plan.execution.verified);
 }
 
+// The reference with its base's mass and inertia halved, case 63 of its
+// battery from generator seed 2026 (arm1 at the edge of its reach): with
+// every arm at its handle the lighter base recoils so far that arm1's tool
+// stays 0.45 mm short in each of the best-scored combinations
+// (grasp_in_collision on every seed, though the classifier finds a clear
+// goal). The other arms' postures, chosen for where their centre of mass
+// puts the base, let arm1 reach.
+TEST(CaptureBattery, OtherArmsPosturesChosenForTheBaseTheyPlaceLetAShortArmReach) {
+  const Model light_base = testing::withScaledBase(testing::referenceRobot(), 0.5);
+  const PlannedCase c = planBatteryCase(light_base, 2026, 63, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
+  EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
+}
+
 }  // namespace
 }  // namespace srw
