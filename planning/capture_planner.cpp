@@ -137,9 +137,8 @@ void runStages(CaptureSetup& setup, CapturePlan& plan) {
   if (plan.status == PlanStatus::Success && options.base_mode == BaseMode::Free &&
       !driftReduced(options, plan.plan_figures.final_drift, plan.straight_figures.final_drift)) {
     plan.status = PlanStatus::DriftNotReduced;
-    plan.message = "the plan's final drift " + std::to_string(plan.plan_figures.final_drift) + " rad is not 1/" +
-                   std::to_string(static_cast<int>(std::lround(1.0 / options.drift_reduction))) +
-                   " of straight interpolation's " + std::to_string(plan.straight_figures.final_drift) + " rad";
+    plan.message =
+        "the plan's " + driftShortfall(options, plan.plan_figures.final_drift, plan.straight_figures.final_drift);
   }
 }
 

@@ -157,27 +157,38 @@ std::string fixed(double value, int digits) {
 }
 
 // Where an inverse-kinematics solve of several arms stopped: the arm whose
-// tool stays farthest from its frame (position first), at the base pose the
-// centre of mass gives. "arm2's tool stays 0.0031 m and 1.2 deg from ...".
-std::string worstToolMiss(const CaptureSetup& setup, Data& data, BaseMotionData& base,
-                          const std::vector<std::optional<Eigen::Isometry3d>>& frames, const VecX& joints,
-                          const std::string& frame_name) {
+// tool stays farthest from its frame (position first) and its error
+// (toolPoseError: [m; rad], in I), at the base pose the centre of mass
+// gives; arm -1 when no arm has a frame.
+struct ToolMiss {
+  int arm = -1;
+  Vec6 error = Vec6::Zero();
+};
+ToolMiss worstToolError(const CaptureSetup& setup, Data& data, BaseMotionData& base,
+                        const std::vector<std::optional<Eigen::Isometry3d>>& frames, const VecX& joints) {
   const Model& model = *setup.model;
   const VecX q = configurationWithCenterOfMass(model, base, setup.placement.R_IB, setup.placement.c_I, joints);
-  int worst = -1;
-  Vec6 worst_error = Vec6::Zero();
+  ToolMiss worst;
   for (std::size_t a = 0; a < frames.size(); ++a) {
     if (!frames[a]) continue;
     const Vec6 e = toolPoseError(model, data, static_cast<int>(a), *frames[a], q);
-    if (worst < 0 || e.head<3>().norm() > worst_error.head<3>().norm() ||
-        (e.head<3>().norm() == worst_error.head<3>().norm() && e.tail<3>().norm() > worst_error.tail<3>().norm())) {
-      worst = static_cast<int>(a);
-      worst_error = e;
+    if (worst.arm < 0 || e.head<3>().norm() > worst.error.head<3>().norm() ||
+        (e.head<3>().norm() == worst.error.head<3>().norm() && e.tail<3>().norm() > worst.error.tail<3>().norm())) {
+      worst.arm = static_cast<int>(a);
+      worst.error = e;
     }
   }
-  if (worst < 0) return "no arm has a frame";
-  return model.arms[worst].name + "'s tool stays " + fixed(worst_error.head<3>().norm(), 4) + " m and " +
-         fixed(worst_error.tail<3>().norm() * kDegreesPerRadian, 2) + " deg from " + frame_name;
+  return worst;
+}
+
+// The same in words: "arm2's tool stays 0.0031 m and 1.2 deg from ...".
+std::string worstToolMiss(const CaptureSetup& setup, Data& data, BaseMotionData& base,
+                          const std::vector<std::optional<Eigen::Isometry3d>>& frames, const VecX& joints,
+                          const std::string& frame_name) {
+  const ToolMiss worst = worstToolError(setup, data, base, frames, joints);
+  if (worst.arm < 0) return "no arm has a frame";
+  return setup.model->arms[worst.arm].name + "'s tool stays " + fixed(worst.error.head<3>().norm(), 4) + " m and " +
+         fixed(worst.error.tail<3>().norm() * kDegreesPerRadian, 2) + " deg from " + frame_name;
 }
 
 // The straight approach, computed from the grasp backwards: all tools move
@@ -467,10 +478,9 @@ GoalSet findGoals(const CaptureSetup& setup) {
   }
   Data data(model);
   BaseMotionData base(model);
-  // The first combined solve that leaves an arm short: that arm and the way
-  // its tool must still move [m, in I].
-  int short_arm = -1;
-  Vec3 shortfall_I = Vec3::Zero();
+  // The first combined solve that leaves an arm short: that arm, the way its
+  // tool must still move [m, in I], and the joints it stopped at.
+  ToolMiss short_arm;
   VecX short_joints;
   // Tries the combinations in order; true once one gives the goal.
   auto tryCombinations = [&](const std::vector<ArmGraspSet>& use_sets,
@@ -487,13 +497,8 @@ GoalSet findGoals(const CaptureSetup& setup) {
         combination_problem = "re-solved with every arm at its handle at once (the base recoils further than "
                               "with one arm), " +
                               worstToolMiss(setup, data, base, setup.grasp_goals, combined.joints, "its grasp frame");
-        if (short_arm < 0) {
-          const VecX q = configurationWithCenterOfMass(model, base, setup.placement.R_IB, setup.placement.c_I,
-                                                       combined.joints);
-          for (int a : with_handle) {
-            const Vec3 e = toolPoseError(model, data, a, *setup.grasp_goals[a], q).head<3>();
-            if (short_arm < 0 || e.norm() > shortfall_I.norm()) short_arm = a, shortfall_I = e;
-          }
+        if (short_arm.arm < 0) {
+          short_arm = worstToolError(setup, data, base, setup.grasp_goals, combined.joints);
           short_joints = combined.joints;
         }
       } else if (!grasp_checker.isValid(combined.joints)) {
@@ -523,13 +528,13 @@ GoalSet findGoals(const CaptureSetup& setup) {
   // short arm's tool must still go,
   //   dp_IB . e,  dp_IB = -R_IB (S_B(posture) - S_B(tried)) / m,
   // the short arm's own set as it was.
-  if (short_arm >= 0 && shortfall_I.norm() > 0.0) {
-    const Vec3 direction = shortfall_I.normalized();
+  if (short_arm.arm >= 0 && short_arm.error.head<3>().norm() > 0.0) {
+    const Vec3 direction = short_arm.error.head<3>().normalized();
     std::vector<ArmGraspSet> ranked = sets;
     std::vector<std::vector<int>> index(arms);
     ArmChainKinematics chain;
     for (int a : with_handle) {
-      if (a == short_arm) continue;
+      if (a == short_arm.arm) continue;
       const Arm& arm = model.arms[a];
       armChainKinematics(model, a, short_joints.segment(arm.first_joint, arm.bodies.size()), chain);
       const Vec3 S_tried = chain.S_B;
@@ -785,9 +790,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
             kept = KeptPlan{std::move(out.trajectory), std::move(out.verification), out.optimizer, out.warm_start,
                             drift};
           out.verified = false;
-          out.message = "verified, but the final drift " + std::to_string(drift) + " rad is not 1/" +
-                        std::to_string(static_cast<int>(std::lround(1.0 / options.drift_reduction))) +
-                        " of straight interpolation's " + std::to_string(straight) + " rad; optimised again";
+          out.message = "verified, but its " + driftShortfall(options, drift, straight) + "; optimised again";
           continue;
         }
         const bool tracked = execution.final_position_error <= options.execution.position_tolerance &&
@@ -872,6 +875,12 @@ PlanFigures planFigures(const CaptureSetup& setup, const GoalSet& goals, const S
     out.final_tool_angle_error = std::max(out.final_tool_angle_error, e.tail<3>().norm());
   }
   return out;
+}
+
+std::string driftShortfall(const CapturePlannerOptions& options, double plan_drift, double straight_drift) {
+  return "final drift " + std::to_string(plan_drift) + " rad is not 1/" +
+         std::to_string(static_cast<int>(std::lround(1.0 / options.drift_reduction))) +
+         " of straight interpolation's " + std::to_string(straight_drift) + " rad";
 }
 
 TrajectorySamples straightSamples(const CaptureSetup& setup, const VecX& end_joints, double duration, BaseMode mode) {

@@ -187,6 +187,8 @@ TrajectorySamples straightSamples(const CaptureSetup& setup, const VecX& end_joi
 inline bool driftReduced(const CapturePlannerOptions& options, double plan_drift, double straight_drift) {
   return plan_drift <= std::max(options.drift_reduction * straight_drift, options.drift_floor);
 }
+/// "final drift D rad is not 1/20 of straight interpolation's S rad".
+std::string driftShortfall(const CapturePlannerOptions& options, double plan_drift, double straight_drift);
 
 /// The control format's trajectory of samples (planTrajectory's, without a
 /// plan): base attitude reference from the samples (free) or R_IB0 (held).
