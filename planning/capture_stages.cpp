@@ -709,7 +709,11 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
     double drift = 0.0;
   };
   std::optional<KeptPlan> kept;
-  constexpr int kRuns = 3;  // per warm start: the first solve and two re-solves from its result
+  // Per warm start: the first solve and re-solves from its result, each with
+  // the margin raised and rows added where the last came close. A motion that
+  // a close pair follows from run to run (target, then base, then its own
+  // links) needs more than two re-solves.
+  constexpr int kRuns = 5;
   state.transfers.push_back(sampled_path);
   {
     CollisionChecker checker(*setup.full, setup.placement.R_IB, setup.placement.c_I, setup.planning_margin,

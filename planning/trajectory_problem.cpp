@@ -135,7 +135,10 @@ TrajectoryProblem::TrajectoryProblem(TrajectoryProblemData data, TrajectoryProbl
     addConstraint(std::make_unique<ApproachConstraint>(t_));
   }
   addConstraint(std::make_unique<RateLimits>(t_));
-  if (!t_.settings.extra_clearance_times.empty()) addConstraint(std::make_unique<ExtraClearance>(t_));
+  if (!t_.settings.extra_clearance_times.empty()) {
+    addConstraint(std::make_unique<ExtraClearance>(t_));
+    extra_clearance_ = constraints_.back().get();
+  }
 }
 
 TrajectoryProblem::~TrajectoryProblem() = default;
@@ -273,12 +276,16 @@ void TrajectoryProblem::normaliseCosts(const VecX& x) {
   }
 }
 
+int TrajectoryProblem::firstRow(const ConstraintTerm* term) const {
+  const auto it = std::find_if(constraints_.begin(), constraints_.end(),
+                               [&](const auto& candidate) { return candidate.get() == term; });
+  return first_row_[it - constraints_.begin()];
+}
+
 void TrajectoryProblem::relaxClearanceBounds(const VecX& x, double floor, const JointPath* reference) {
   ProblemEvaluation e;
   evaluate(x, e, false);
-  const auto it = std::find_if(constraints_.begin(), constraints_.end(),
-                               [&](const auto& term) { return term.get() == grid_clearance_; });
-  const int first = first_row_[it - constraints_.begin()];
+  const int first = firstRow(grid_clearance_);
   if (reference) {
     // The same rows at the reference's joints from the pre-grasp on (x's
     // drift): the cache evaluate(x) filled, those joints replaced.
@@ -292,8 +299,13 @@ void TrajectoryProblem::relaxClearanceBounds(const VecX& x, double floor, const 
     }
     e.g = e.g.cwiseMin(at_reference.g);
   }
-  for (int r = first; r < first + grid_clearance_->rows(); ++r)
-    if (e.g[r] < g_lower_[r]) g_lower_[r] = std::max(floor, e.g[r]);
+  const auto relax = [&](const ConstraintTerm* term) {
+    const int begin = firstRow(term);
+    for (int r = begin; r < begin + term->rows(); ++r)
+      if (e.g[r] < g_lower_[r]) g_lower_[r] = std::max(floor, e.g[r]);
+  };
+  relax(grid_clearance_);
+  if (extra_clearance_) relax(extra_clearance_);
 }
 
 std::vector<Mat3> TrajectoryProblem::baseAttitudes(const VecX& x) {

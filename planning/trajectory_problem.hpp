@@ -388,9 +388,10 @@ class TrajectoryProblem : public DifferentiableProblem {
   /// the approach pin the posture, also to the value at `reference`'s joints
   /// (the pre-grasp and the approach themselves; x, a spline fitted through
   /// the corner at the pre-grasp, can be centimetres off them and clearer
-  /// than they are). The
-  /// rows at the extra instants keep the margin (they are there because an
-  /// earlier solution came too close).
+  /// than they are). The rows at the extra instants are relaxed the same way
+  /// to their value at x: next to a posture pinned close (the start beside
+  /// the base, an arm folded on itself) the margin cannot be met between
+  /// grid points either, and `floor` still holds there.
   void relaxClearanceBounds(const VecX& x, double floor, const JointPath* reference = nullptr);
 
   MatX controlPoints(const VecX& x) const { return t_.controlPoints(x); }
@@ -408,6 +409,7 @@ class TrajectoryProblem : public DifferentiableProblem {
  private:
   void layOut();
   void fillCache(const VecX& x, bool derivatives);
+  int firstRow(const ConstraintTerm* term) const;  ///< of one of constraints_
 
   TrajectoryTranscription t_;
   std::unique_ptr<TrajectoryCache> cache_;
@@ -415,7 +417,8 @@ class TrajectoryProblem : public DifferentiableProblem {
   std::vector<std::unique_ptr<ConstraintTerm>> constraints_;
   std::vector<int> first_row_;  ///< per constraint term
   std::vector<int> pointwise_;  ///< the constraint terms with work per grid point
-  const ConstraintTerm* grid_clearance_ = nullptr;  ///< the rows relaxClearanceBounds relaxes
+  const ConstraintTerm* grid_clearance_ = nullptr;   ///< the rows relaxClearanceBounds relaxes,
+  const ConstraintTerm* extra_clearance_ = nullptr;  ///< and these, when there are extra instants
   int ng_ = 0;
   std::vector<Term> terms_;
   std::vector<std::vector<int>> row_columns_;

@@ -104,8 +104,7 @@ class GridClearance : public ConstraintTerm {
 /// Clearance >= margin at the extra instants (refinement), the free base's
 /// drift interpolated between the neighbouring grid points. A class of its
 /// own, not more rows of GridClearance: its instants are not grid points
-/// (samples and drift of their own), and relaxClearanceBounds leaves them
-/// alone.
+/// (samples and drift of their own).
 class ExtraClearance : public ConstraintTerm {
  public:
   explicit ExtraClearance(const TrajectoryTranscription& t) : ConstraintTerm("clearance_refined"), t_(t) {}

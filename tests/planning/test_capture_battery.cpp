@@ -209,5 +209,23 @@ TEST(CaptureBattery, OtherArmsPosturesChosenForTheBaseTheyPlaceLetAShortArmReach
   EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
 }
 
+// The two-arm robot again, case 33 of its battery from generator seed 4242
+// (a cube turned by roll 45 deg, handles on its -x and -z faces): the only
+// warm start is the clear straight line, and the close pair moves from run
+// to run (the target, then the base, then arm1's own links) while the
+// minimum climbs. With three runs per warm start, and the rows at the extra
+// instants kept at the full margin beside postures pinned close, every seed
+// ended tens of micrometres inside the margin (optimizer_not_converged).
+TEST(CaptureBattery, CloseMotionWhosePairMovesFromRunToRunIsReplannedUntilClear) {
+  const Model two_arms = testing::withoutLastArm(testing::referenceRobot());
+  const PlannedCase c = planBatteryCase(two_arms, 4242, 33, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_GE(c.plan.optimizer_runs, 4) << "fewer runs plan it now: the case tests nothing";
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
+  EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
+}
+
 }  // namespace
 }  // namespace srw

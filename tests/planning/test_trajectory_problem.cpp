@@ -346,5 +346,42 @@ TEST(RelaxedClearanceBounds, FromThePreGraspOnAdmitTheReferencePostures) {
   EXPECT_GT(closer_at_reference, 0) << "the reference is nowhere closer than x: the test proves nothing";
 }
 
+// The rows at the extra instants are relaxed too: each bound is the margin
+// where x clears it, else x's own value but never below the floor. The floor
+// is put at the median of the values below the margin, so that both
+// branches are taken.
+TEST(RelaxedClearanceBounds, ExtraInstantsTakeTheirValueAtTheFloorOrAbove) {
+  Fixture f;
+  TrajectoryProblemSettings settings = smallProblem(BaseMode::Free);
+  settings.margin = 0.5;
+  settings.extra_clearance_times = {1.3, 3.3, 7.1, 9.4, 12.9, 15.2, 18.7};
+  TrajectoryProblem problem(f.data(), settings);
+  const VecX x = perturbedPoint(problem, f.model, 6);
+  ProblemEvaluation at_x;
+  problem.evaluate(x, at_x, false);
+  const auto term = std::find_if(problem.terms().begin(), problem.terms().end(),
+                                 [](const auto& t) { return t.name == "clearance_refined"; });
+  ASSERT_NE(term, problem.terms().end());
+  const VecX values = at_x.g.segment(term->index, term->rows);
+  std::vector<double> below_margin;
+  for (double g : values)
+    if (g < settings.margin) below_margin.push_back(g);
+  ASSERT_GE(below_margin.size(), 2u);
+  std::sort(below_margin.begin(), below_margin.end());
+  const double floor = 0.5 * (below_margin[below_margin.size() / 2 - 1] + below_margin[below_margin.size() / 2]);
+  problem.relaxClearanceBounds(x, floor);
+
+  int at_floor = 0, at_value = 0;
+  for (int r = 0; r < term->rows; ++r) {
+    const double g = values[r], lower = problem.constraintLower()[term->index + r];
+    const double expected = g >= settings.margin ? settings.margin : std::max(floor, g);
+    EXPECT_DOUBLE_EQ(lower, expected) << "row " << r << ", clearance at x " << g;
+    at_floor += g < floor;
+    at_value += g >= floor && g < settings.margin;
+  }
+  EXPECT_GT(at_floor, 0);
+  EXPECT_GT(at_value, 0);
+}
+
 }  // namespace
 }  // namespace srw
