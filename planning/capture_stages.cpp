@@ -689,6 +689,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
   struct RetryState {
     std::vector<std::vector<VecX>> transfers;   // the warm starts' paths to the pre-grasp, in order
     double margin = 0.0;                        // the current warm start's NLP margin
+    double floor = 0.0;                         // and the least its relaxed clearance rows may ask
     std::vector<double> extra_clearance_times;  // the current warm start's added clearance instants [s]
     VecX last_x;                                // the last run's point: the next run starts there
     // An executed motion that does not end at the grasp (or breaks a torque
@@ -734,6 +735,9 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
     }
     const PhasedPolyline reference(state.transfers[start_index], goals.approach_path, t_pre, T);
     state.margin = nlp_margin;
+    // Half the resolution above what the verification needs: a posture
+    // at the relaxed bound keeps some room for the motion between samples.
+    state.floor = setup.verificationMargin() + 0.5 * options.resolution;
     state.extra_clearance_times.clear();
     for (int run = 0; run < kRuns && setup.deadline.remaining() > 0.0; ++run) {
       TrajectoryProblemSettings run_settings = settings;
@@ -742,9 +746,7 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
       TrajectoryProblem problem(data, run_settings);
       const VecX x0 = run == 0 ? problem.initialGuess(reference) : state.last_x;
       problem.normaliseCosts(x0);
-      // Half the resolution above what the verification needs: a posture
-      // at the relaxed bound keeps some room for the motion between samples.
-      problem.relaxClearanceBounds(x0, setup.verificationMargin() + 0.5 * options.resolution, &reference);
+      problem.relaxClearanceBounds(x0, std::min(state.floor, state.margin), &reference);
       OptimizerOptions optimizer = options.optimizer;
       optimizer.deadline = setup.deadline;
       out.optimizer = optimize(problem, problem.variableLower(), problem.variableUpper(), problem.constraintLower(),
@@ -814,6 +816,12 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
                              state.extra_clearance_times);
         out.message = "clearance re-check failed (" + candidate.clearance.violation + ")";
       }
+      // The rows are the NLP's clearance (the drift collocated at the grid
+      // points, interpolated between them), the checks the motion itself: a
+      // motion held at the floor by its rows came out 0.01-0.12 mm below
+      // the verification margin on five two-arm battery cases, run after
+      // run. Each failed check leaves it more room.
+      state.floor += 0.5 * options.resolution;
       out.message += "; optimised again with margin " + std::to_string(state.margin) + " m and clearance rows at " +
                      std::to_string(state.extra_clearance_times.size()) + " more instants";
     }

@@ -209,22 +209,38 @@ TEST(CaptureBattery, OtherArmsPosturesChosenForTheBaseTheyPlaceLetAShortArmReach
   EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
 }
 
-// The two-arm robot again, case 33 of its battery from generator seed 4242
-// (a cube turned by roll 45 deg, handles on its -x and -z faces): the only
-// warm start is the clear straight line, and the close pair moves from run
-// to run (the target, then the base, then arm1's own links) while the
-// minimum climbs. With three runs per warm start, and the rows at the extra
-// instants kept at the full margin beside postures pinned close, every seed
-// ended tens of micrometres inside the margin (optimizer_not_converged).
-TEST(CaptureBattery, CloseMotionWhosePairMovesFromRunToRunIsReplannedUntilClear) {
+// The two-arm robot again, case 38 of its battery from generator seed 4242
+// (handles on the -x face and the +y edge of an unturned cube): the motion
+// must pass close beside postures it is pinned to, and each re-solve ends
+// a few hundredths of a millimetre inside the verification margin at
+// another place. With three runs per warm start, and the rows at the extra
+// instants kept at the full margin there, every seed ended as
+// optimizer_not_converged.
+TEST(CaptureBattery, MotionPinnedCloseIsReplannedUntilItsExecutionIsClear) {
   const Model two_arms = testing::withoutLastArm(testing::referenceRobot());
-  const PlannedCase c = planBatteryCase(two_arms, 4242, 33, 1);
+  const PlannedCase c = planBatteryCase(two_arms, 4242, 38, 1);
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
   EXPECT_GE(c.plan.optimizer_runs, 4) << "fewer runs plan it now: the case tests nothing";
   EXPECT_EQ(c.plan.status, PlanStatus::Success);
   EXPECT_TRUE(c.plan.execution.verified);
   EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
+}
+
+// Case 53 of the two-arm battery from generator seed 2026: the rows hold the
+// motion at their floor beside the target, and the motion checked comes out
+// 0.12 mm inside the verification margin (the rows see the drift collocated
+// and interpolated, the check the motion itself). Unless each failed check
+// raises the floor, every re-solve lands there again (optimizer_not_converged
+// on every seed).
+TEST(CaptureBattery, RowsHeldAtTheirFloorGetMoreRoomAfterEachFailedCheck) {
+  const Model two_arms = testing::withoutLastArm(testing::referenceRobot());
+  const PlannedCase c = planBatteryCase(two_arms, 2026, 53, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_GE(c.plan.optimizer_runs, 2) << "the first optimum is clear now: the case tests nothing";
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
 }
 
 }  // namespace
