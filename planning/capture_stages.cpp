@@ -482,6 +482,8 @@ GoalSet findGoals(const CaptureSetup& setup) {
   // tool must still move [m, in I], and the joints it stopped at.
   ToolMiss short_arm;
   VecX short_joints;
+  // Where the best-scored combination's combined solve put every arm.
+  VecX first_combined;
   // Tries the combinations in order; true once one gives the goal.
   auto tryCombinations = [&](const std::vector<ArmGraspSet>& use_sets,
                              const std::vector<GraspCombination>& candidates, const std::vector<std::vector<int>>& index) {
@@ -491,6 +493,7 @@ GoalSet findGoals(const CaptureSetup& setup) {
       // arm at once moves it by a few centimetres more.
       const IkResult combined = solveRobotIk(model, data, base, setup.placement, setup.grasp_goals,
                                              combinationJoints(problem, use_sets, combination), setup.bounds);
+      if (first_combined.size() == 0) first_combined = combined.joints;
       std::vector<VecX> approach;
       std::string combination_problem;
       if (!combined.converged) {
@@ -555,6 +558,35 @@ GoalSet findGoals(const CaptureSetup& setup) {
     const std::vector<GraspCombination> recoil_combinations =
         bestCombinations(problem, ranked, grasp_checker, full_checker, options.combinations);
     if (tryCombinations(ranked, recoil_combinations, index)) return finish(PlanStatus::Success, "");
+    if (setup.deadline.expired()) return outOfTime("approaches");
+  }
+  // The combined solve moved the arms so far from their sets' postures
+  // (a light base, arms reaching the same face) that they clash or fall
+  // short: every arm's set once more, with the other arms where the
+  // best-scored combination's combined solve put them, so that the sets
+  // place the base where the combination will. The goal set then reports
+  // these sets.
+  if (first_combined.size() == model.nj) {
+    std::vector<ArmGraspSet> placed(arms);
+    parallelFor(static_cast<int>(with_handle.size()), threadCount(options.threads), [&](int k) {
+      const int a = with_handle[k];
+      const Arm& arm = model.arms[a];
+      GraspProblem others_placed = problem;
+      others_placed.start_joints = first_combined;
+      others_placed.start_joints.segment(arm.first_joint, arm.bodies.size()) =
+          setup.start_joints.segment(arm.first_joint, arm.bodies.size());
+      auto grasp_copy = grasp_checker.clone();
+      auto full_copy = full_checker.clone();
+      placed[a] = enumerateGraspSet(others_placed, a, *grasp_copy, *full_copy, options.grasp_set);
+    });
+    for (int a = 0; a < arms; ++a) placed[a].arm = a;
+    if (setup.deadline.expired()) return outOfTime("grasp sets, the others placed");
+    const std::vector<GraspCombination> placed_combinations =
+        bestCombinations(problem, placed, grasp_checker, full_checker, options.combinations);
+    if (tryCombinations(placed, placed_combinations, std::vector<std::vector<int>>(arms))) {
+      out.grasp_sets = placed;
+      return finish(PlanStatus::Success, "");
+    }
     if (setup.deadline.expired()) return outOfTime("approaches");
   }
   if (failed_combinations > 0) best_problem = "the best-scored combination: " + best_problem;

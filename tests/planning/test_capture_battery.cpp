@@ -243,5 +243,23 @@ TEST(CaptureBattery, RowsHeldAtTheirFloorGetMoreRoomAfterEachFailedCheck) {
   EXPECT_TRUE(c.plan.execution.verified);
 }
 
+// The light base again, case 8 of its battery from generator seed 31337
+// (arm2 and arm3 both at handles on the -x face): with every arm at once
+// the base recoils so far that the combined solve moves arm2 and arm3 into
+// each other (7.9 mm apart) in each of the best-scored combinations, and in
+// those the recoil ranking gave (grasp_in_collision on every seed, though the
+// classifier finds a clear goal). Each arm's set enumerated again with the
+// others where the combined solve put them places the base where the
+// combination will.
+TEST(CaptureBattery, SetsEnumeratedWithTheOtherArmsPlacedFindAGoalTheRecoilHid) {
+  const Model light_base = testing::withScaledBase(testing::referenceRobot(), 0.5);
+  const PlannedCase c = planBatteryCase(light_base, 31337, 8, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
+  EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
+}
+
 }  // namespace
 }  // namespace srw
