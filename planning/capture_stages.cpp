@@ -97,17 +97,22 @@ std::unique_ptr<JointPath> withinLimits(const CaptureSetup& setup, const JointPa
 }
 
 // Clearance instants (in the unscaled trajectory's time) that refine the
-// grid where a checked motion came closer than the verification margin plus
-// one resolution: rows at a quarter, half and three quarters of every grid
-// interval with such a sample and of its two neighbours, and at each such
-// sample (none within a sixteenth of an interval of another). The grid points
-// are a second or more apart, and a link can sweep through a corner of the
-// target between two of them; a row at the deepest instant alone lets the
-// next optimum pass through beside it.
-void refineCloseIntervals(const CaptureSetup& setup, const std::vector<double>& time,
-                          const std::vector<double>& per_sample, double factor, double duration,
-                          double grid_interval, std::vector<double>& instants) {
-  const double threshold = setup.verificationMargin() + setup.options->resolution;
+// grid where a checked motion came closer than `threshold` [m]: rows at a
+// quarter, half and three quarters of every grid interval with such a sample
+// and of its two neighbours, and at each such sample (none within a
+// sixteenth of an interval of another). The grid points are a second or more
+// apart, and a link can sweep through a corner of the target between two of
+// them; a row at the deepest instant alone lets the next optimum pass
+// through beside it.
+//
+// The caller passes the NLP margin, what the rows ask at the grid points: a
+// sample closer than that sags between them, and the next optimum, pressed
+// against the rows, sags there again. With the verification margin plus a
+// resolution instead, refinement followed the sag one place per run (two-arm
+// battery seed 777, case 4: five runs, each just inside the margin at
+// another pair).
+void refineCloseIntervals(const std::vector<double>& time, const std::vector<double>& per_sample, double threshold,
+                          double factor, double duration, double grid_interval, std::vector<double>& instants) {
   const int intervals = static_cast<int>(std::lround(duration / grid_interval));
   std::vector<bool> refine(intervals, false);
   for (std::size_t k = 0; k < per_sample.size() && k < time.size(); ++k) {
@@ -840,12 +845,12 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
         }
         const double shortfall = setup.verificationMargin() - execution.clearance.overall_minimum;
         if (shortfall > 0.0) state.margin += std::min(shortfall, 0.03) + 0.002;
-        refineCloseIntervals(setup, execution.executed.time, execution.clearance.per_sample, factor, T, grid_interval,
-                             state.extra_clearance_times);
+        refineCloseIntervals(execution.executed.time, execution.clearance.per_sample, nlp_margin, factor, T,
+                             grid_interval, state.extra_clearance_times);
         out.message = "execution check failed (" + execution.problem + ")";
       } else {
-        refineCloseIntervals(setup, candidate.samples.time, candidate.clearance.per_sample, factor, T, grid_interval,
-                             state.extra_clearance_times);
+        refineCloseIntervals(candidate.samples.time, candidate.clearance.per_sample, nlp_margin, factor, T,
+                             grid_interval, state.extra_clearance_times);
         out.message = "clearance re-check failed (" + candidate.clearance.violation + ")";
       }
       // The rows are the NLP's clearance (the drift collocated at the grid

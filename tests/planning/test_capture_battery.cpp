@@ -209,16 +209,16 @@ TEST(CaptureBattery, OtherArmsPosturesChosenForTheBaseTheyPlaceLetAShortArmReach
   EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
 }
 
-// The two-arm robot again, case 38 of its battery from generator seed 4242
-// (handles on the -x face and the +y edge of an unturned cube): the motion
-// must pass close beside postures it is pinned to, and each re-solve ends
-// a few hundredths of a millimetre inside the verification margin at
-// another place. With three runs per warm start, and the rows at the extra
-// instants kept at the full margin there, every seed ended as
+// The two-arm robot again, case 24 of its battery from generator seed 4242
+// (a cube turned by rpy 15/-17/22 deg, handles on its +y face and -z edge):
+// the motion must pass close beside postures it is pinned to, and each
+// re-solve ends a few hundredths of a millimetre inside the verification
+// margin at another place; the fifth run plans it. With the rows at the
+// extra instants kept at the full margin there, every seed ended as
 // optimizer_not_converged.
 TEST(CaptureBattery, MotionPinnedCloseIsReplannedUntilItsExecutionIsClear) {
   const Model two_arms = testing::withoutLastArm(testing::referenceRobot());
-  const PlannedCase c = planBatteryCase(two_arms, 4242, 38, 1);
+  const PlannedCase c = planBatteryCase(two_arms, 4242, 24, 1);
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
   EXPECT_GE(c.plan.optimizer_runs, 4) << "fewer runs plan it now: the case tests nothing";
@@ -259,6 +259,26 @@ TEST(CaptureBattery, SetsEnumeratedWithTheOtherArmsPlacedFindAGoalTheRecoilHid) 
   EXPECT_EQ(c.plan.status, PlanStatus::Success);
   EXPECT_TRUE(c.plan.execution.verified);
   EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
+}
+
+// The two-arm robot, case 4 of its battery from generator seed 777 (a cube
+// turned by roll 45 deg, handles on its +y and -x faces): the optimum presses
+// against the clearance rows at many places, and between grid points its
+// motion sags a few hundredths of a millimetre inside the verification
+// margin. Grid intervals refined only where a checked motion came within the
+// verification margin plus a resolution let each re-solve sag at another
+// pair (arm1's wrist and the target, the base, arm2's wrist), and all five
+// runs failed on every seed (optimizer_not_converged); refined wherever it
+// came within the NLP margin, the next optimum has rows where it would sag.
+TEST(CaptureBattery, GridRefinedWhereverTheMotionComesWithinTheNlpMarginStopsTheSag) {
+  const Model two_arms = testing::withoutLastArm(testing::referenceRobot());
+  const PlannedCase c = planBatteryCase(two_arms, 777, 4, 1);
+  SCOPED_TRACE(describe(c));
+  ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
+  EXPECT_GE(c.plan.optimizer_runs, 2) << "the first optimum is clear now: the case tests nothing";
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
+  EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
 }
 
 }  // namespace
