@@ -715,11 +715,11 @@ OptimisedTrajectory optimiseTrajectory(const CaptureSetup& setup, const GoalSet&
   // derived from this one), three warm starts in all.
   // Each is solved once and, when its result is feasible but falls short of
   // the margin in the continuous or executed check, once more from its
-  // result (twice at most) with clearance rows added between the grid
-  // points (where the NLP did not look) around the instants where the
-  // checked motion came too close; an executed motion that reached the
-  // grasp but came too close also raises the margin by how far (at most
-  // 3 cm).
+  // result (up to kRuns - 1 times) with clearance rows added between the
+  // grid points (where the NLP did not look) around the instants where the
+  // checked motion came within the NLP margin; an executed motion that
+  // reached the grasp but came too close also raises the margin by how far
+  // (at most 3 cm).
   //
   // What one run hands to the next, all of it (the results so far are in
   // `out`: the last run's optimiser result, the last executed trajectory).
