@@ -424,19 +424,29 @@ GoalSet findGoals(const CaptureSetup& setup) {
   problem.margin = setup.planning_margin;
   problem.deadline = setup.deadline;
 
-  // One arm's set does not depend on another's: in parallel, each with its
-  // own checkers; the result is the same for any number of threads.
-  std::vector<ArmGraspSet> sets(arms);
   std::vector<int> with_handle;
   for (int a = 0; a < arms; ++a)
     if (setup.grasp_goals[a]) with_handle.push_back(a);
-  parallelFor(static_cast<int>(with_handle.size()), threadCount(options.threads), [&](int k) {
-    const int a = with_handle[k];
-    auto grasp_copy = grasp_checker.clone();
-    auto full_copy = full_checker.clone();
-    sets[a] = enumerateGraspSet(problem, a, *grasp_copy, *full_copy, options.grasp_set);
-  });
-  for (int a = 0; a < arms; ++a) sets[a].arm = a;
+  // Every arm's set, with the other arms at `others_at` (its own at the
+  // start). One arm's set does not depend on another's: in parallel, each
+  // with its own checkers; the result is the same for any number of threads.
+  auto enumerateSets = [&](const VecX& others_at) {
+    std::vector<ArmGraspSet> found(arms);
+    parallelFor(static_cast<int>(with_handle.size()), threadCount(options.threads), [&](int k) {
+      const int a = with_handle[k];
+      const Arm& arm = model.arms[a];
+      GraspProblem arm_problem = problem;
+      arm_problem.start_joints = others_at;
+      arm_problem.start_joints.segment(arm.first_joint, arm.bodies.size()) =
+          setup.start_joints.segment(arm.first_joint, arm.bodies.size());
+      auto grasp_copy = grasp_checker.clone();
+      auto full_copy = full_checker.clone();
+      found[a] = enumerateGraspSet(arm_problem, a, *grasp_copy, *full_copy, options.grasp_set);
+    });
+    for (int a = 0; a < arms; ++a) found[a].arm = a;
+    return found;
+  };
+  const std::vector<ArmGraspSet> sets = enumerateSets(setup.start_joints);
   out.grasp_sets = sets;
   if (setup.deadline.expired()) return outOfTime("grasp sets");
 
@@ -572,19 +582,7 @@ GoalSet findGoals(const CaptureSetup& setup) {
   // place the base where the combination will. The goal set then reports
   // these sets.
   if (first_combined.size() == model.nj) {
-    std::vector<ArmGraspSet> placed(arms);
-    parallelFor(static_cast<int>(with_handle.size()), threadCount(options.threads), [&](int k) {
-      const int a = with_handle[k];
-      const Arm& arm = model.arms[a];
-      GraspProblem others_placed = problem;
-      others_placed.start_joints = first_combined;
-      others_placed.start_joints.segment(arm.first_joint, arm.bodies.size()) =
-          setup.start_joints.segment(arm.first_joint, arm.bodies.size());
-      auto grasp_copy = grasp_checker.clone();
-      auto full_copy = full_checker.clone();
-      placed[a] = enumerateGraspSet(others_placed, a, *grasp_copy, *full_copy, options.grasp_set);
-    });
-    for (int a = 0; a < arms; ++a) placed[a].arm = a;
+    const std::vector<ArmGraspSet> placed = enumerateSets(first_combined);
     if (setup.deadline.expired()) return outOfTime("grasp sets, the others placed");
     const std::vector<GraspCombination> placed_combinations =
         bestCombinations(problem, placed, grasp_checker, full_checker, options.combinations);
