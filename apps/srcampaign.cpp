@@ -73,7 +73,7 @@ int runOneSample(const Campaign& campaign, int index, const std::string& output_
       std::fprintf(stderr, "srcampaign: no plots: %s\n", error.c_str());
     }
   }
-  out.commit();
+  out.commit(OutputCommit::completes_the_run);
   if (!quiet) {
     std::printf("srcampaign: sample %d (seed %s): %s%s%s\n", index, finiteJsonText(record.value("seed", json()), "the seed", -1).c_str(),
                 record["outcome"].get<std::string>().c_str(), record["reason"].get<std::string>().empty() ? "" : ": ",
@@ -170,7 +170,7 @@ int runCampaign(const Campaign& campaign, const std::string& output_dir, int thr
     writeFileAtomically(staged.file("samples.csv"), samplesCsv(records));
     if (!plots.empty() && !apps::runGnuplot(script, error) && !quiet)
       std::fprintf(stderr, "srcampaign: no plots: %s\n", error.c_str());
-    staged.commit();
+    staged.commit(OutputCommit::completes_the_run);
   }
   if (!quiet) {
     const json& s = summary["success"];

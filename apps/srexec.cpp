@@ -108,7 +108,7 @@ int execute(const std::string& scenario_file, const std::string& output_dir, boo
   std::string error = "nothing to plot (fewer than two recorded instants)";
   const bool plotted = result.history.size() >= 2 &&
                        apps::runGnuplot(plotScript(model, scenario, out.path(), "history.csv"), error);
-  out.commit();
+  out.commit(OutputCommit::completes_the_run);
 
   if (!quiet) {
     std::printf("srexec: %s: %s after %.3f s simulated (%.3f s wall, real-time factor %.0f)\n", scenario.name.c_str(),

@@ -147,7 +147,7 @@ int executeCaptureScenario(const std::string& scenario_file, const std::string& 
   std::string error = "nothing to plot (fewer than two recorded instants)";
   const bool plotted = before.size() + result.history.size() >= 2 &&
                        runGnuplot(capturePlotScript(out.path(), "history.csv", n), error);
-  out.commit();
+  out.commit(OutputCommit::completes_the_run);
 
   if (!quiet) {
     std::printf("srexec: %s: %s", scenario.name.c_str(), statusName(result.status));

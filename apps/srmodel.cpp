@@ -185,7 +185,7 @@ int drift(const Model& model, const RobotState& state, double duration, const st
       "plot '" + dir + "/drift.csv' using 1:15 every ::1 with lines lw 2 title 'kinetic energy', "
       "'' using 1:16 every ::1 with lines lw 2 title '|angular momentum change| / |L(0)|'\n";
   const bool plotted = apps::runGnuplot(script, error);
-  out.commit();
+  out.commit(OutputCommit::completes_the_run);
   if (!quiet) {
     std::printf("srmodel: free drift %.1f s: energy drift %.2e relative, linear momentum drift %.2e kg m/s, "
                 "angular %.2e kg m^2/s, base turned to rpy [%.4f, %.4f, %.4f] deg\n",

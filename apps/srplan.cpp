@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
     }
     report["files"] = files;
     writeJsonAtomically(out.file("report.json"), report);
-    out.commit();
+    out.commit(OutputCommit::completes_the_run);
 
     if (!quiet) {
       std::printf("srplan: %s%s%s\n", planStatusName(plan.status), plan.message.empty() ? "" : ": ",

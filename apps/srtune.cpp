@@ -166,7 +166,7 @@ int tune(const std::string& scenario_file, const std::string& tuning_file, const
       if (error.empty()) error = plot_error;
     }
   }
-  out.commit();
+  out.commit(OutputCommit::completes_the_run);
 
   if (!quiet) {
     const double ratio = boundRatio(result, bounds);

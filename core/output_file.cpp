@@ -26,6 +26,11 @@ std::set<std::string>& pendingPaths() {
   static std::set<std::string> paths;
   return paths;
 }
+// Set, under the mutex, by the commit of the run's result.
+bool& runComplete() {
+  static bool complete = false;
+  return complete;
+}
 void registerPending(const std::string& path) {
   std::lock_guard<std::mutex> lock(pendingMutex());
   pendingPaths().insert(path);
@@ -79,8 +84,12 @@ void checkOutputFile(const std::string& path, const std::string& option) {
   checkParent(path, option);
 }
 
-void abandonPendingOutputs() {
-  pendingMutex().lock();  // never unlocked: no commit may follow
+bool abandonPendingOutputs() {
+  pendingMutex().lock();  // never unlocked once anything is abandoned: no commit may follow
+  if (runComplete()) {
+    pendingMutex().unlock();
+    return false;
+  }
   // The other threads (and a plotting child process) keep running while
   // this removes their staging: a file created between remove_all's listing
   // and its rmdir leaves the directory behind (seen: srtune killed while
@@ -95,6 +104,7 @@ void abandonPendingOutputs() {
     }
   }
   pendingPaths().clear();
+  return true;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
@@ -189,7 +199,7 @@ StagedDirectory::~StagedDirectory() {
   unregisterPending(staging_);
 }
 
-void StagedDirectory::commit() {
+void StagedDirectory::commit(OutputCommit meaning) {
   std::lock_guard<std::mutex> lock(pendingMutex());
   std::error_code error;
   const std::string old = final_ + ".old." + std::to_string(::getpid());
@@ -206,6 +216,7 @@ void StagedDirectory::commit() {
   if (existed) fs::remove_all(old, error);
   pendingPaths().erase(staging_);
   committed_ = true;
+  if (meaning == OutputCommit::completes_the_run) runComplete() = true;
 }
 
 }  // namespace srw

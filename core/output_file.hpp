@@ -42,14 +42,23 @@ void checkOutputDirectory(const std::string& path, bool force, const std::string
 void checkOutputFile(const std::string& path, const std::string& option);
 
 /// Removes every temporary output of this process not yet moved into place,
-/// and blocks any later commit (the process is about to end). Safe to call
-/// from a thread other than the one writing (it waits for a commit under
-/// way to finish, so an output is either the old or the new one).
-void abandonPendingOutputs();
+/// and blocks any later commit (the process is about to end); returns true.
+/// Safe to call from a thread other than the one writing (it waits for a
+/// commit under way to finish, so an output is either the old or the new
+/// one). Once the run's result is in place (a commit with
+/// OutputCommit::completes_the_run) there is nothing to abandon: it returns
+/// false and blocks nothing, and the caller lets the run finish, so that an
+/// exit code of "interrupted" never stands over a complete new output.
+bool abandonPendingOutputs();
 
 }  // namespace srw
 
 namespace srw {
+
+/// What a commit means for the run: one piece of a run that goes on (a
+/// campaign's sample), or the run's result, after which a signal no longer
+/// interrupts it (abandonPendingOutputs).
+enum class OutputCommit { part_of_the_run, completes_the_run };
 
 /// An output directory that appears complete or not at all: files are
 /// written into a temporary sibling (`path()`), and `commit()` replaces the
@@ -68,7 +77,7 @@ class StagedDirectory {
   /// `path()/name`
   std::string file(const std::string& name) const { return staging_ + "/" + name; }
   /// Moves the staged directory into place (replacing an earlier one).
-  void commit();
+  void commit(OutputCommit meaning);
   const std::string& finalPath() const { return final_; }
 
  private:

@@ -29,7 +29,13 @@ void installSignalCleanup() {
     int signal_number = 0;
     while (sigwait(&signals, &signal_number) != 0) {
     }
-    abandonPendingOutputs();
+    if (!abandonPendingOutputs()) {
+      // The result is already in place: the run ends as it would have, with
+      // its own exit code, not 130/143 over a complete new output.
+      const char message[] = "\nsignal after the results were written: finishing\n";
+      [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof message - 1);
+      return;
+    }
     const char message[] = "\ninterrupted: partial output removed\n";
     [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof message - 1);
     ::_exit(128 + signal_number);

@@ -18,7 +18,10 @@ constexpr int kExitInternal = 3;
 /// SIGINT and SIGTERM end the app cleanly: every staging directory and
 /// temporary file is removed (core/output_file.hpp), an output being moved
 /// into place is finished first, and the exit code is 128 + the signal
-/// number (130, 143). runApp installs it.
+/// number (130, 143). A signal after the run's result is in place
+/// (OutputCommit::completes_the_run) no longer interrupts: the app finishes
+/// with its own exit code, so 130/143 always means the earlier output is
+/// untouched. runApp installs it.
 void installSignalCleanup();
 
 /// Runs `body` and maps exceptions to messages on stderr and exit codes:

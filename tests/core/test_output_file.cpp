@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -28,7 +29,7 @@ TEST(StagedDirectory, CommitsWithTheMarkerAndReplacesOnlyAfterCompletion) {
     StagedDirectory staged(out);
     writeFileAtomically(staged.file("a.txt"), "first\n");
     EXPECT_FALSE(fs::exists(out));  // nothing visible before the commit
-    staged.commit();
+    staged.commit(OutputCommit::part_of_the_run);  // the other would stay set for the process
   }
   EXPECT_TRUE(fs::exists(fs::path(out) / kOutputMarker));
   EXPECT_EQ(testing::readFile(fs::path(out) / "a.txt"), "first\n");
@@ -41,6 +42,43 @@ TEST(StagedDirectory, CommitsWithTheMarkerAndReplacesOnlyAfterCompletion) {
   EXPECT_FALSE(fs::exists(fs::path(out) / "b.txt"));
   for (const auto& entry : fs::directory_iterator(dir.path()))
     EXPECT_EQ(entry.path().filename(), "out") << "left behind: " << entry.path();
+}
+
+// What the apps' signal thread sees (apps/support/app_main.hpp). Each case
+// runs in a child process: abandoning blocks every later commit for good.
+TEST(StagedDirectory, ASignalAbandonsWhatIsPendingUntilTheRunsResultIsInPlace) {
+  const testing::TemporaryDirectory dir("staged_signal");
+  const std::string sample = (fs::path(dir.path()) / "sample").string();
+  const std::string result = (fs::path(dir.path()) / "result").string();
+  // A run that goes on after a commit: the next staging is removed, the
+  // committed piece kept, and the signal ends the run.
+  EXPECT_EXIT(
+      {
+        StagedDirectory piece(sample);
+        writeFileAtomically(piece.file("a.txt"), "piece\n");
+        piece.commit(OutputCommit::part_of_the_run);
+        StagedDirectory next(result);
+        writeFileAtomically(next.file("b.txt"), "next\n");
+        const bool abandoned = abandonPendingOutputs();
+        const bool staging_gone = !fs::exists(next.path());
+        const bool piece_kept = testing::readFile(fs::path(sample) / "a.txt") == "piece\n";
+        std::_Exit(abandoned && staging_gone && piece_kept ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+  EXPECT_FALSE(fs::exists(result));
+  // Once the result is in place there is nothing to abandon, and nothing
+  // is blocked: the run finishes as it would have.
+  EXPECT_EXIT(
+      {
+        StagedDirectory out(result);
+        writeFileAtomically(out.file("b.txt"), "result\n");
+        out.commit(OutputCommit::completes_the_run);
+        if (abandonPendingOutputs()) std::_Exit(2);  // and every later write would block
+        writeFileAtomically(result + "/late.txt", "not blocked\n");
+        std::_Exit(testing::readFile(fs::path(result) / "b.txt") == "result\n" ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+  EXPECT_EQ(testing::readFile(fs::path(result) / "late.txt"), "not blocked\n");
 }
 
 TEST(OutputPaths, RefusedBeforeAnyWork) {
