@@ -116,37 +116,41 @@ std::vector<std::string> leftovers(const fs::path& parent) {
 
 // Kills `command` (its output directory `output`) `count` times at seeded
 // moments in [S, max(S, min(max_delay, 0.8 T))], S twice the start-up time
-// (at least 0.05 s) and T the wall time of a complete run, both measured
+// (at least 0.1 s) and T the wall time of a complete run, both measured
 // first (so the kills land inside the run, after main has started, on a fast
 // machine and a slow one alike), alternating SIGINT and SIGTERM; returns how
-// many kills arrived while the app was still running.
+// many kills arrived while the app was still running. A kill that finds the
+// run finished (its runs vary with the load of the other test beside it)
+// is checked as such, and drawn again, up to three times, from the window's
+// earlier half.
 int killBattery(const std::vector<std::string>& command, const fs::path& output, const std::string& new_file,
                 unsigned seed, int count, double max_delay) {
   makeEarlierOutput(output);
-  const double earliest = std::max(0.05, 2.0 * startUpTime(command[0]));
+  const double earliest = std::max(0.1, 2.0 * startUpTime(command[0]));
   const double complete = completeRunTime(command);
   std::mt19937 random(seed);
-  std::uniform_real_distribution<double> moment(earliest,
-                                                std::max(earliest + 0.01, std::min(max_delay, 0.8 * complete)));
+  double latest = std::max(earliest + 0.01, std::min(max_delay, 0.8 * complete));
   int interrupted = 0;
   for (int i = 0; i < count; ++i) {
-    makeEarlierOutput(output);
-    const Kill kill{i % 2 == 0 ? SIGINT : SIGTERM, moment(random)};
-    const Outcome outcome = runAndKill(command, kill);
-    SCOPED_TRACE(command[0] + " killed by signal " + std::to_string(kill.signal_number) + " at " +
-                 std::to_string(kill.delay) + " s");
-    EXPECT_TRUE(outcome.exited) << "died of signal " << outcome.term_signal;
-    EXPECT_TRUE(leftovers(output.parent_path()).empty()) << leftovers(output.parent_path()).front();
-    const bool still_running = outcome.exit_code == 128 + kill.signal_number;
-    if (still_running) {
-      ++interrupted;
-      EXPECT_EQ(testing::readFile(output / "sentinel.txt"), "earlier output\n") << "the earlier output was touched";
-      EXPECT_FALSE(fs::exists(output / new_file));
-    } else {
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      makeEarlierOutput(output);
+      const Kill kill{i % 2 == 0 ? SIGINT : SIGTERM, std::uniform_real_distribution<double>(earliest, latest)(random)};
+      const Outcome outcome = runAndKill(command, kill);
+      SCOPED_TRACE(command[0] + " killed by signal " + std::to_string(kill.signal_number) + " at " +
+                   std::to_string(kill.delay) + " s");
+      EXPECT_TRUE(outcome.exited) << "died of signal " << outcome.term_signal;
+      EXPECT_TRUE(leftovers(output.parent_path()).empty()) << leftovers(output.parent_path()).front();
+      if (outcome.exit_code == 128 + kill.signal_number) {
+        ++interrupted;
+        EXPECT_EQ(testing::readFile(output / "sentinel.txt"), "earlier output\n") << "the earlier output was touched";
+        EXPECT_FALSE(fs::exists(output / new_file));
+        break;
+      }
       // Finished before the signal: the complete new output replaced the old.
       EXPECT_TRUE(outcome.exit_code == 0 || outcome.exit_code == 1) << "exit " << outcome.exit_code;
       EXPECT_TRUE(fs::exists(output / new_file));
       EXPECT_FALSE(fs::exists(output / "sentinel.txt"));
+      latest = std::max(earliest + 0.01, earliest + 0.5 * (latest - earliest));
     }
   }
   return interrupted;
@@ -168,7 +172,7 @@ TEST(Signals, SrmodelDriftKilledAnywhereLeavesNothing) {
   const testing::TemporaryDirectory dir("signals_srmodel");
   const fs::path out = fs::path(dir.path()) / "out";
   const int interrupted = killBattery({kApps + "/srmodel", kData + "/robots/he2013.yaml", "--state",
-                                       kData + "/states/paper_initial.yaml", "--drift", "20", "--output",
+                                       kData + "/states/paper_initial.yaml", "--drift", "60", "--output",
                                        out.string(), "--quiet"},
                                       out, "drift.csv", 12, 4, 1.5);
   EXPECT_GE(interrupted, 2);

@@ -366,7 +366,10 @@ TEST(CapturePlannerStatuses, TimeBudgetBoundsTheWholeCall) {
     options.time_budget = budget;
     const CapturePlan plan = planCapture(robot(), referenceTarget(), stowed(), options);
     SCOPED_TRACE("budget " + std::to_string(budget) + " s: " + planStatusName(plan.status) + ": " + plan.message);
-    EXPECT_TRUE(plan.status == PlanStatus::TimeBudgetExceeded || plan.status == PlanStatus::NoPathWithinBudget);
+    // A machine fast enough to plan within the budget keeps it too.
+    const bool planned_within_budget = plan.status == PlanStatus::Success && plan.times.total <= budget;
+    EXPECT_TRUE(plan.status == PlanStatus::TimeBudgetExceeded || plan.status == PlanStatus::NoPathWithinBudget ||
+                planned_within_budget);
     if (plan.status == PlanStatus::TimeBudgetExceeded) {
       EXPECT_NE(plan.message.find("ran out in"), std::string::npos);
       EXPECT_EQ(plan.trajectory, nullptr);

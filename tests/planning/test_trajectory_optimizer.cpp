@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "planning/trajectory_optimizer.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -57,15 +58,13 @@ TEST(TrajectoryOptimizer, FindsTheClosedFormOptimum) {
 // must not change the solve: here it would stop Ipopt after one iteration.
 TEST(TrajectoryOptimizer, IgnoresAnIpoptOptionsFileInTheWorkingDirectory) {
   const std::filesystem::path previous = std::filesystem::current_path();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "srw_optimizer_options_file";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "ipopt.opt") << "max_iter 1\n";
-  std::filesystem::current_path(dir);
+  const testing::TemporaryDirectory dir("optimizer_options_file");
+  dir.write("ipopt.opt", "max_iter 1\n");
+  std::filesystem::current_path(dir.path());
   OptimizerOptions options;
   options.stall_iterations = 0;
   const OptimizerResult result = solve(options);
   std::filesystem::current_path(previous);
-  std::filesystem::remove_all(dir);
   EXPECT_TRUE(result.converged) << result.status;
   EXPECT_GT(result.iterations, 1);
   EXPECT_NEAR(result.x[0], 0.5, 1e-6);

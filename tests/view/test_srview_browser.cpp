@@ -172,6 +172,8 @@ class SrviewBrowser : public ::testing::Test {
         {"--headless", "--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
          "--enable-logging=stderr", "--v=0", "--window-size=" + std::to_string(kWidth) + "," + std::to_string(kHeight),
          "--dump-dom", "--screenshot=" + screenshot,
+         // Its own profile: two of these run at once under ctest -j2.
+         "--user-data-dir=" + directory_->file("profile_" + name),
          "file://" + page + "#size=" + std::to_string(kWidth) + "x" + std::to_string(kHeight) + "&ui=0&" + hash},
         directory_->path());
     Rendered out;

@@ -14,6 +14,7 @@
 #include "core/input_error.hpp"
 #include "core/kinematics.hpp"
 #include "core/rotation.hpp"
+#include "tests/support/temporary_directory.hpp"
 
 namespace srw {
 namespace {
@@ -25,19 +26,7 @@ const LoadedScenario& paper() {
 
 class TuningFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    directory_ = std::filesystem::temp_directory_path() /
-                 ("srw_tuning_settings_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(directory_);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory_); }
-
-  std::string write(const std::string& text) {
-    const std::string path = (directory_ / "tuning.yaml").string();
-    std::ofstream(path) << text;
-    return path;
-  }
+  std::string write(const std::string& text) { return directory_.write("tuning.yaml", text); }
 
   // Loads `text`; expects an InputError naming this file and `field`.
   void expectRejected(const std::string& text, const std::string& field, const std::string& words) {
@@ -52,7 +41,7 @@ class TuningFileTest : public ::testing::Test {
     }
   }
 
-  std::filesystem::path directory_;
+  const testing::TemporaryDirectory directory_{"tuning_settings"};
 };
 
 TEST_F(TuningFileTest, ShippedTuningFilesLoad) {
