@@ -235,7 +235,8 @@ int main(int argc, char** argv) {
       srw::checkOutputFile(output_dir, "--output");
       const srw::UrdfRobot imported = srw::importUrdfRobot(import_urdf);
       for (const std::string& warning : imported.warnings) std::cerr << "srmodel: warning: " << warning << "\n";
-      srw::writeFileAtomically(output_dir, srw::exportRobotFile(imported.model, imported.warnings));
+      srw::writeFilesAtomically({{output_dir, srw::exportRobotFile(imported.model, imported.warnings)}},
+                                srw::OutputCommit::completes_the_run);
       if (!quiet)
         std::printf("srmodel: %s: %zu arms, %d joints -> %s\n", import_urdf.c_str(), imported.model.arms.size(),
                     imported.model.nj, output_dir.c_str());
@@ -265,9 +266,14 @@ int main(int argc, char** argv) {
     const srw::Model model = srw::loadRobotFile(robot_file);
     std::optional<srw::RobotState> state;
     if (!state_file.empty()) state = srw::loadStateFile(model, state_file);
-    if (!mjcf_file.empty()) srw::writeFileAtomically(mjcf_file, srw::exportMjcf(model));
-    if (!urdf_file.empty()) srw::writeFileAtomically(urdf_file, srw::exportUrdf(model));
-    if (!srdf_file.empty()) srw::writeFileAtomically(srdf_file, srw::exportSrdf(model));
+    std::vector<srw::OutputText> exports;
+    if (!mjcf_file.empty()) exports.push_back({mjcf_file, srw::exportMjcf(model)});
+    if (!urdf_file.empty()) exports.push_back({urdf_file, srw::exportUrdf(model)});
+    if (!srdf_file.empty()) exports.push_back({srdf_file, srw::exportSrdf(model)});
+    // Before a drift they are a part of the run; otherwise its result.
+    if (!exports.empty())
+      srw::writeFilesAtomically(exports, drifting ? srw::OutputCommit::part_of_the_run
+                                                  : srw::OutputCommit::completes_the_run);
     if (drifting) return drift(model, *state, drift_seconds, output_dir, quiet);
     if (state) {
       const json result = evaluate(model, *state);

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
       options.camera.look_at = parseVec3(camera, 3);
     }
     const ViewPage page = viewPage(model, scene, options);
-    writeFileAtomically(output, page.html);
+    writeFilesAtomically({{output, page.html}}, OutputCommit::completes_the_run);
     std::printf("srview: wrote %s (%.0f kB; %d of %d instants; three.js r%s)\n", output.c_str(), page.html.size() / 1024.0,
                 page.frames, page.samples, page.three_revision.c_str());
     return apps::kExitOk;

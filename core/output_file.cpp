@@ -10,6 +10,8 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace srw {
 namespace {
@@ -107,39 +109,83 @@ bool abandonPendingOutputs() {
   return true;
 }
 
-void writeFileAtomically(const std::string& path, const std::string& content) {
+namespace {
+
+// The checks every text file gets before it is written.
+void checkFileText(const std::string& path, const std::string& content) {
   const fs::path extension = fs::path(path).extension();
   if (extension == ".json")
     throw std::logic_error(path + ": JSON is written by writeJsonAtomically (it checks that every number is finite)");
   if (extension == ".csv") requireFiniteCsv(content, fs::path(path).filename().string());
+}
+
+// Writes `content` to a registered temporary beside `path`; returns its name.
+std::string writeTemporary(const std::string& path, const std::string& content) {
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  registerPending(temporary);
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    unregisterPending(temporary);
+    throw std::runtime_error(path + ": cannot open for writing");
+  }
+  out << content;
+  out.flush();
+  if (!out) {
+    std::remove(temporary.c_str());
+    unregisterPending(temporary);
+    throw std::runtime_error(path + ": write failed");
+  }
+  return temporary;
+}
+
+// Renames each temporary to its path; the caller holds the mutex. On a
+// failure the temporaries not yet moved are removed and the error names the
+// path.
+void moveIntoPlace(const std::vector<std::pair<std::string, std::string>>& temporary_and_path) {
+  std::string failure;
+  for (const auto& [temporary, path] : temporary_and_path) {
+    std::error_code error;
+    if (failure.empty()) fs::rename(temporary, path, error);
+    if (!failure.empty() || error) std::remove(temporary.c_str());
+    if (error) failure = path + ": cannot rename into place: " + error.message();
+    pendingPaths().erase(temporary);
+  }
+  if (!failure.empty()) throw std::runtime_error(failure);
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::string& path, const std::string& content) {
+  checkFileText(path, content);
   detail::writeTextAtomically(path, content);
 }
 
 void detail::writeTextAtomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  registerPending(temporary);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      unregisterPending(temporary);
-      throw std::runtime_error(path + ": cannot open for writing");
-    }
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      unregisterPending(temporary);
-      throw std::runtime_error(path + ": write failed");
-    }
+  const std::string temporary = writeTemporary(path, content);
+  std::lock_guard<std::mutex> lock(pendingMutex());
+  moveIntoPlace({{temporary, path}});
+}
+
+void writeFilesAtomically(const std::vector<OutputText>& files, OutputCommit meaning) {
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    checkFileText(files[i].path, files[i].content);
+    for (std::size_t j = 0; j < i; ++j)
+      if (fs::weakly_canonical(files[j].path) == fs::weakly_canonical(files[i].path))
+        throw std::invalid_argument(files[i].path + ": named for two outputs");
   }
-  std::error_code error;
-  {
-    std::lock_guard<std::mutex> lock(pendingMutex());
-    fs::rename(temporary, path, error);
-    if (error) std::remove(temporary.c_str());
-    pendingPaths().erase(temporary);
+  std::vector<std::pair<std::string, std::string>> temporary_and_path;
+  try {
+    for (const OutputText& file : files) temporary_and_path.emplace_back(writeTemporary(file.path, file.content), file.path);
+  } catch (...) {
+    for (const auto& written : temporary_and_path) {
+      std::remove(written.first.c_str());
+      unregisterPending(written.first);
+    }
+    throw;
   }
-  if (error) throw std::runtime_error(path + ": cannot rename into place: " + error.message());
+  std::lock_guard<std::mutex> lock(pendingMutex());
+  moveIntoPlace(temporary_and_path);
+  if (meaning == OutputCommit::completes_the_run) runComplete() = true;
 }
 
 void requireFiniteCsv(const std::string& csv, const std::string& what) {

@@ -9,8 +9,14 @@
 /// signal handler (apps/support/app_main.hpp).
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace srw {
+
+/// What a commit means for the run: one piece of a run that goes on (model
+/// files exported before a drift simulation), or the run's result, after
+/// which a signal no longer interrupts it (abandonPendingOutputs).
+enum class OutputCommit { part_of_the_run, completes_the_run };
 
 /// Writes `content` to `path` atomically; throws std::runtime_error naming
 /// the path when it cannot. A `.csv` text is checked for infinities first
@@ -19,6 +25,21 @@ namespace srw {
 /// are spelled (nlohmann::json spells NaN and infinity `null`, so a text
 /// check after the fact cannot see them).
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// One file of a run's result: where, and its text.
+struct OutputText {
+  std::string path;
+  std::string content;
+};
+
+/// Writes the run's result files that live outside a StagedDirectory (an
+/// exported model, a page): each checked as writeFileAtomically does and
+/// written to a temporary, then all moved into place together, so a signal
+/// finds either none of them replaced or all (and with
+/// OutputCommit::completes_the_run, the run complete). Throws as
+/// writeFileAtomically, leaving no temporary; a path named twice is bad
+/// input (std::invalid_argument).
+void writeFilesAtomically(const std::vector<OutputText>& files, OutputCommit meaning);
 
 namespace detail {
 /// writeFileAtomically without the file-type checks (for writeJsonAtomically).
@@ -54,11 +75,6 @@ bool abandonPendingOutputs();
 }  // namespace srw
 
 namespace srw {
-
-/// What a commit means for the run: one piece of a run that goes on (a
-/// campaign's sample), or the run's result, after which a signal no longer
-/// interrupts it (abandonPendingOutputs).
-enum class OutputCommit { part_of_the_run, completes_the_run };
 
 /// An output directory that appears complete or not at all: files are
 /// written into a temporary sibling (`path()`), and `commit()` replaces the

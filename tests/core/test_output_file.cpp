@@ -81,6 +81,34 @@ TEST(StagedDirectory, ASignalAbandonsWhatIsPendingUntilTheRunsResultIsInPlace) {
   EXPECT_EQ(testing::readFile(fs::path(result) / "late.txt"), "not blocked\n");
 }
 
+// Result files outside a staged directory (srmodel's exports, srview's
+// page): checked first, then moved into place together.
+TEST(ResultFiles, AreWrittenTogetherOrNotAtAll) {
+  const testing::TemporaryDirectory dir("result_files");
+  const std::string a = dir.file("robot.urdf"), b = dir.file("robot.srdf");
+  std::ofstream(a) << "earlier\n";
+  // One bad file (JSON must go through the guarded writer): neither written.
+  EXPECT_THROW(writeFilesAtomically({{a, "new a\n"}, {dir.file("c.json"), "{}"}}, OutputCommit::part_of_the_run),
+               std::logic_error);
+  EXPECT_EQ(testing::readFile(a), "earlier\n");
+  // The same file named for two outputs (through another spelling): bad input.
+  EXPECT_THROW(writeFilesAtomically({{a, "x"}, {dir.path() + "/./robot.urdf", "y"}}, OutputCommit::part_of_the_run),
+               std::invalid_argument);
+  EXPECT_EQ(testing::readFile(a), "earlier\n");
+  writeFilesAtomically({{a, "new a\n"}, {b, "new b\n"}}, OutputCommit::part_of_the_run);
+  EXPECT_EQ(testing::readFile(a), "new a\n");
+  EXPECT_EQ(testing::readFile(b), "new b\n");
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    EXPECT_TRUE(entry.path() == a || entry.path() == b) << "left behind: " << entry.path();
+  // As the run's result, they complete it (in a child: it stays set).
+  EXPECT_EXIT(
+      {
+        writeFilesAtomically({{a, "result\n"}}, OutputCommit::completes_the_run);
+        std::_Exit(abandonPendingOutputs() ? 1 : 0);
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+
 TEST(OutputPaths, RefusedBeforeAnyWork) {
   const testing::TemporaryDirectory dir("output_paths");
   auto refused = [](const std::string& path, bool force, const std::string& words) {
