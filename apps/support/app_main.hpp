@@ -20,8 +20,9 @@ constexpr int kExitInternal = 3;
 /// into place is finished first, and the exit code is 128 + the signal
 /// number (130, 143). A signal after the run's result is in place
 /// (OutputCommit::completes_the_run) no longer interrupts: the app finishes
-/// with its own exit code, so 130/143 always means the earlier output is
-/// untouched. runApp installs it.
+/// with its own exit code, so 130/143 means the earlier output is
+/// untouched (but for what an app commits as OutputCommit::part_of_the_run
+/// before it: srmodel's exports ahead of a drift). runApp installs it.
 void installSignalCleanup();
 
 /// Runs `body` and maps exceptions to messages on stderr and exit codes:
