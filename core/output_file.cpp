@@ -33,10 +33,6 @@ bool& runComplete() {
   static bool complete = false;
   return complete;
 }
-void registerPending(const std::string& path) {
-  std::lock_guard<std::mutex> lock(pendingMutex());
-  pendingPaths().insert(path);
-}
 void unregisterPending(const std::string& path) {
   std::lock_guard<std::mutex> lock(pendingMutex());
   pendingPaths().erase(path);
@@ -122,11 +118,18 @@ void checkFileText(const std::string& path, const std::string& content) {
 // Writes `content` to a registered temporary beside `path`; returns its name.
 std::string writeTemporary(const std::string& path, const std::string& content) {
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  registerPending(temporary);
-  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    unregisterPending(temporary);
-    throw std::runtime_error(path + ": cannot open for writing");
+  std::ofstream out;
+  {
+    // Created under the lock: once abandonPendingOutputs has removed the
+    // registered names it holds the lock for good, so no file can appear
+    // after its removal.
+    std::lock_guard<std::mutex> lock(pendingMutex());
+    pendingPaths().insert(temporary);
+    out.open(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      pendingPaths().erase(temporary);
+      throw std::runtime_error(path + ": cannot open for writing");
+    }
   }
   out << content;
   out.flush();

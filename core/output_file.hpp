@@ -37,8 +37,10 @@ struct OutputText {
 /// written to a temporary, then all moved into place together, so a signal
 /// finds either none of them replaced or all (and with
 /// OutputCommit::completes_the_run, the run complete). Throws as
-/// writeFileAtomically, leaving no temporary; a path named twice is bad
-/// input (std::invalid_argument).
+/// writeFileAtomically, leaving no temporary (a rename that fails part-way,
+/// which the checks before any work make unlikely, leaves the files before
+/// it replaced; the error names the file); a path named twice is bad input
+/// (std::invalid_argument).
 void writeFilesAtomically(const std::vector<OutputText>& files, OutputCommit meaning);
 
 namespace detail {

@@ -26,15 +26,23 @@ void installSignalCleanup() {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   std::thread([signals] {
-    int signal_number = 0;
-    while (sigwait(&signals, &signal_number) != 0) {
-    }
+    const auto next = [&signals] {
+      int signal_number = 0;
+      while (sigwait(&signals, &signal_number) != 0) {
+      }
+      return signal_number;
+    };
+    int signal_number = next();
     if (!abandonPendingOutputs()) {
       // The result is already in place: the run ends as it would have, with
-      // its own exit code, not 130/143 over a complete new output.
-      const char message[] = "\nsignal after the results were written: finishing\n";
+      // its own exit code, not 130/143 over a complete new output. A second
+      // signal (main stuck writing to a full pipe, say) ends it at once.
+      const char message[] = "\nsignal after the results were written: finishing (again to stop now)\n";
       [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof message - 1);
-      return;
+      signal_number = next();
+      const char stopped[] = "\nstopped; the results stay in place\n";
+      [[maybe_unused]] const ssize_t also_written = ::write(STDERR_FILENO, stopped, sizeof stopped - 1);
+      ::_exit(128 + signal_number);
     }
     const char message[] = "\ninterrupted: partial output removed\n";
     [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof message - 1);

@@ -22,7 +22,9 @@ constexpr int kExitInternal = 3;
 /// (OutputCommit::completes_the_run) no longer interrupts: the app finishes
 /// with its own exit code, so 130/143 means the earlier output is
 /// untouched (but for what an app commits as OutputCommit::part_of_the_run
-/// before it: srmodel's exports ahead of a drift). runApp installs it.
+/// before it: srmodel's exports ahead of a drift; srcampaign's records and
+/// summaries so far). Only a second signal then ends it at once (130/143,
+/// the results in place). runApp installs it.
 void installSignalCleanup();
 
 /// Runs `body` and maps exceptions to messages on stderr and exit codes:

@@ -3,6 +3,7 @@
 // checks the apps run before any work, the non-finite guards, and the one
 // CSV table reader (core/csv_table.hpp).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -54,6 +55,7 @@ TEST(StagedDirectory, ASignalAbandonsWhatIsPendingUntilTheRunsResultIsInPlace) {
   // committed piece kept, and the signal ends the run.
   EXPECT_EXIT(
       {
+        ::alarm(10);  // a lock left held would hang the child: end it instead
         StagedDirectory piece(sample);
         writeFileAtomically(piece.file("a.txt"), "piece\n");
         piece.commit(OutputCommit::part_of_the_run);
@@ -70,6 +72,7 @@ TEST(StagedDirectory, ASignalAbandonsWhatIsPendingUntilTheRunsResultIsInPlace) {
   // is blocked: the run finishes as it would have.
   EXPECT_EXIT(
       {
+        ::alarm(10);  // a lock left held would hang the child: end it instead
         StagedDirectory out(result);
         writeFileAtomically(out.file("b.txt"), "result\n");
         out.commit(OutputCommit::completes_the_run);
@@ -95,6 +98,14 @@ TEST(ResultFiles, AreWrittenTogetherOrNotAtAll) {
   EXPECT_THROW(writeFilesAtomically({{a, "x"}, {dir.path() + "/./robot.urdf", "y"}}, OutputCommit::part_of_the_run),
                std::invalid_argument);
   EXPECT_EQ(testing::readFile(a), "earlier\n");
+  // A file that cannot be written (its directory is missing): the one
+  // written before it is taken back, and nothing is left.
+  EXPECT_THROW(writeFilesAtomically({{a, "new a\n"}, {dir.file("missing/robot.mjcf"), "x"}},
+                                    OutputCommit::part_of_the_run),
+               std::runtime_error);
+  EXPECT_EQ(testing::readFile(a), "earlier\n");
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path(), a) << "left behind: " << entry.path();
   writeFilesAtomically({{a, "new a\n"}, {b, "new b\n"}}, OutputCommit::part_of_the_run);
   EXPECT_EQ(testing::readFile(a), "new a\n");
   EXPECT_EQ(testing::readFile(b), "new b\n");
@@ -103,6 +114,7 @@ TEST(ResultFiles, AreWrittenTogetherOrNotAtAll) {
   // As the run's result, they complete it (in a child: it stays set).
   EXPECT_EXIT(
       {
+        ::alarm(10);  // a lock left held would hang the child: end it instead
         writeFilesAtomically({{a, "result\n"}}, OutputCommit::completes_the_run);
         std::_Exit(abandonPendingOutputs() ? 1 : 0);
       },
