@@ -144,6 +144,15 @@ std::string describe(const PlannedCase& c) {
          planStatusName(c.plan.status) + ": " + c.plan.message;
 }
 
+// What every case below ends in: `success`, verified on the executed motion,
+// which is clear of the margin and ends at the grasp (1 mm).
+void expectVerifiedSuccess(const PlannedCase& c) {
+  EXPECT_EQ(c.plan.status, PlanStatus::Success);
+  EXPECT_TRUE(c.plan.execution.verified);
+  EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
+  EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
+}
+
 // Case 31 of the battery drawn from generator seed 4242 (a cube turned by
 // roll 45 deg, handles on three faces): the first optimum is clear at every
 // grid point, but between two of them, a second apart, arm1's wrist sweeps
@@ -155,9 +164,7 @@ TEST(CaptureBattery, MotionThatSweepsThroughTheTargetBetweenGridPointsIsReplanne
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
   EXPECT_GE(c.plan.optimizer_runs, 2) << "the first optimum no longer sweeps through: the case tests nothing";
-  EXPECT_EQ(c.plan.status, PlanStatus::Success);
-  EXPECT_TRUE(c.plan.execution.verified);
-  EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
+  expectVerifiedSuccess(c);
 }
 
 // Case 48 of the battery drawn from generator seed 31337, planner seed 1:
@@ -188,8 +195,7 @@ TEST(CaptureBattery, PreGraspPosturesCloserThanTheWarmStartStayFeasible) {
   const PlannedCase c = planBatteryCase(two_arms, 2026, 62, 1);
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
-  EXPECT_EQ(c.plan.status, PlanStatus::Success);
-  EXPECT_TRUE(c.plan.execution.verified);
+  expectVerifiedSuccess(c);
 }
 
 // The reference with its base's mass and inertia halved, case 63 of its
@@ -204,9 +210,7 @@ TEST(CaptureBattery, OtherArmsPosturesChosenForTheBaseTheyPlaceLetAShortArmReach
   const PlannedCase c = planBatteryCase(light_base, 2026, 63, 1);
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
-  EXPECT_EQ(c.plan.status, PlanStatus::Success);
-  EXPECT_TRUE(c.plan.execution.verified);
-  EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
+  expectVerifiedSuccess(c);
 }
 
 // The two-arm robot again, case 24 of its battery from generator seed 4242
@@ -222,9 +226,7 @@ TEST(CaptureBattery, MotionPinnedCloseIsReplannedUntilItsExecutionIsClear) {
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
   EXPECT_GE(c.plan.optimizer_runs, 4) << "fewer runs plan it now: the case tests nothing";
-  EXPECT_EQ(c.plan.status, PlanStatus::Success);
-  EXPECT_TRUE(c.plan.execution.verified);
-  EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
+  expectVerifiedSuccess(c);
 }
 
 // Case 53 of the two-arm battery from generator seed 2026: the rows hold the
@@ -239,8 +241,7 @@ TEST(CaptureBattery, RowsHeldAtTheirFloorGetMoreRoomAfterEachFailedCheck) {
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
   EXPECT_GE(c.plan.optimizer_runs, 2) << "the first optimum is clear now: the case tests nothing";
-  EXPECT_EQ(c.plan.status, PlanStatus::Success);
-  EXPECT_TRUE(c.plan.execution.verified);
+  expectVerifiedSuccess(c);
 }
 
 // The light base again, case 8 of its battery from generator seed 31337
@@ -256,9 +257,7 @@ TEST(CaptureBattery, SetsEnumeratedWithTheOtherArmsPlacedFindAGoalTheRecoilHid) 
   const PlannedCase c = planBatteryCase(light_base, 31337, 8, 1);
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
-  EXPECT_EQ(c.plan.status, PlanStatus::Success);
-  EXPECT_TRUE(c.plan.execution.verified);
-  EXPECT_LE(c.plan.final_tool_position_error, 1e-3);
+  expectVerifiedSuccess(c);
 }
 
 // The two-arm robot, case 4 of its battery from generator seed 777 (a cube
@@ -276,9 +275,7 @@ TEST(CaptureBattery, GridRefinedWhereverTheMotionComesWithinTheNlpMarginStopsThe
   SCOPED_TRACE(describe(c));
   ASSERT_EQ(c.klass, testing::FeasibilityClass::GoalFeasible);
   EXPECT_GE(c.plan.optimizer_runs, 2) << "the first optimum is clear now: the case tests nothing";
-  EXPECT_EQ(c.plan.status, PlanStatus::Success);
-  EXPECT_TRUE(c.plan.execution.verified);
-  EXPECT_TRUE(c.plan.execution.clearance.clear) << c.plan.execution.clearance.violation;
+  expectVerifiedSuccess(c);
 }
 
 }  // namespace
